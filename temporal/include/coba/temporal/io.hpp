@@ -1,0 +1,51 @@
+// Reading and writing networks: GQR's text format and a JSON form.
+//
+// GQR format (one or more networks per file):
+//   <max index> #<name>          header; variables are 0..max index
+//   points <i> <j> ...           (coba extension, optional, before any constraint)
+//   <i> <j> ( <rel> <rel> ... )  a constraint; unlisted pairs are universal
+//   .                            ends the network
+// JSON form: docs/temporal-formats.md.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "coba/temporal/network.hpp"
+
+namespace coba::temporal {
+
+/// Where and why input could not be read. `line` is 1-based (0: no line, e.g.
+/// a missing file); `path` is a JSON pointer for JSON input.
+struct InputError {
+  std::string source;
+  int line = 0;
+  std::string path;
+  std::string message;
+  /// "file:line: message" (or "file: at /json/path: message").
+  [[nodiscard]] std::string describe() const;
+};
+
+/// Networks read from one source, or the first error. Invariant: error.message
+/// empty ⇔ success.
+struct ReadResult {
+  std::vector<Network> networks;
+  InputError error;
+  [[nodiscard]] bool ok() const { return error.message.empty(); }
+};
+
+/// Largest network accepted from a file: n² relations are allocated.
+inline constexpr int kMaxVariables = 20000;
+
+[[nodiscard]] ReadResult read_gqr(std::istream& in, std::string_view source);
+[[nodiscard]] ReadResult read_json(std::istream& in, std::string_view source);
+/// Reads a file, choosing the format by content: JSON when the first
+/// non-blank character is '{' or '['.
+[[nodiscard]] ReadResult read_network_file(const std::string& path);
+
+void write_gqr(std::ostream& out, const Network& net);
+void write_json(std::ostream& out, const std::vector<Network>& nets);
+
+}  // namespace coba::temporal

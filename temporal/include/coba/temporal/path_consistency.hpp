@@ -1,0 +1,80 @@
+// Path consistency: R_ij ← R_ij ∩ (R_ik ∘ R_kj) to a fixpoint.
+//
+// An edge queue (PC-2 style) whose buckets are relation sizes, so the most
+// constraining edge is processed first; processing edge (i,j) revises the 2(n-2)
+// triangles through it, reading rows i and j only. Work follows the changes:
+// after restrict() only what the restriction touches is propagated. A trail
+// records every change so a search can undo to a mark without copying.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "coba/temporal/network.hpp"
+#include "coba/temporal/tracer.hpp"
+
+namespace coba::temporal {
+
+struct PcStats {
+  std::uint64_t edges_processed = 0;  ///< queue pops
+  std::uint64_t revisions = 0;        ///< relations actually narrowed
+};
+
+/// Outcome of propagation. Invariant: consistent, or (empty_i, empty_j) is an
+/// edge whose relation is empty.
+struct PcOutcome {
+  bool consistent = true;
+  int empty_i = -1;
+  int empty_j = -1;
+};
+
+class PathConsistency {
+ public:
+  /// Works on `net` in place; `net` must outlive the engine.
+  explicit PathConsistency(Network& net, ProofTracer* tracer = nullptr);
+
+  /// Queues every constrained edge and propagates: the closure of the network.
+  PcOutcome close();
+  /// R_ij ← R_ij ∩ rel, then propagates from that edge only.
+  PcOutcome restrict(int i, int j, Relation rel);
+
+  /// Trail: changes since mark() are undone by undo(mark). Recording is on
+  /// only while enabled (search turns it on; a one-shot closure does not).
+  void set_trail(bool enabled) { trail_enabled_ = enabled; }
+  [[nodiscard]] std::size_t mark() const { return trail_.size(); }
+  void undo(std::size_t mark);
+
+  [[nodiscard]] const PcStats& stats() const { return stats_; }
+  [[nodiscard]] const Network& network() const { return net_; }
+
+ private:
+  struct TrailEntry {
+    std::uint32_t i, j;
+    Relation old;
+  };
+  void push(int i, int j);
+  bool pop(int& i, int& j);
+  void clear_queue();
+  template <bool kAllIntervals>
+  PcOutcome propagate();
+  void set(int i, int j, Relation rel);
+
+  Network& net_;
+  ProofTracer* tracer_;
+  const Algebra& alg_;
+  int n_;
+  bool all_intervals_;
+  bool trail_enabled_ = false;
+  std::vector<TrailEntry> trail_;
+  std::vector<std::vector<std::uint32_t>> buckets_;  // by relation size: edge i*n+j, i<j
+  std::vector<std::uint8_t> queued_;                 // per edge i*n+j, i<j
+  int lowest_bucket_ = 0;
+  std::size_t queued_count_ = 0;
+  PcStats stats_;
+};
+
+/// One-shot closure of `net` in place.
+PcOutcome enforce_path_consistency(Network& net, ProofTracer* tracer = nullptr,
+                                   PcStats* stats = nullptr);
+
+}  // namespace coba::temporal

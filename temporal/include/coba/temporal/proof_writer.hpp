@@ -1,0 +1,50 @@
+// Records what reasoning streams through ProofTracer and writes it in the
+// `qcn-proof 1` format (docs/proof-format.md), which proofs/ checks.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "coba/temporal/network.hpp"
+#include "coba/temporal/semantics.hpp"
+#include "coba/temporal/tracer.hpp"
+
+namespace coba::temporal {
+
+class ProofWriter final : public ProofTracer {
+ public:
+  /// `input` is the network as given (before any reasoning); it is embedded
+  /// in the proof. It must outlive the writer.
+  explicit ProofWriter(const Network& input);
+
+  void revise(int a, int b, int c, Relation result) override;
+  void empty(int a, int b) override;
+  void begin_split(int i, int j) override;
+  void branch(Relation piece) override;
+  void end_split() override;
+
+  /// Writes the refutation recorded so far. Revisions of a branch refuted
+  /// directly (no nested split) are trimmed to those its conflict depends on.
+  void write_unsat(std::ostream& out) const;
+  /// Writes a model proof: the input and the endpoints.
+  void write_sat(std::ostream& out, const std::vector<Endpoints>& endpoints) const;
+
+  [[nodiscard]] std::size_t events() const { return events_.size(); }
+
+ private:
+  enum class Kind : std::uint8_t { Revise, Empty, Split, Branch, EndSplit };
+  struct Event {
+    Kind kind;
+    int a, b, c;
+    Relation rel;
+  };
+  void write_header(std::ostream& out, const char* claim) const;
+  [[nodiscard]] std::vector<std::uint8_t> kept_events() const;
+
+  const Network& input_;
+  std::vector<Event> events_;
+  std::vector<std::pair<int, int>> split_stack_;
+};
+
+}  // namespace coba::temporal

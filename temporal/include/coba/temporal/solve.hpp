@@ -1,0 +1,65 @@
+// Consistency of a QCN, decided completely.
+//
+// Backtracking over ORD-Horn splits (Nebel): only edges whose label is not
+// ORD-Horn are split, each branch is closed by incremental path consistency,
+// and a node whose split edges are all ORD-Horn is consistent (path
+// consistency decides ORD-Horn networks). A consistent network is then
+// realised as integer endpoints: the endpoint order implied by the labels'
+// projections is sorted topologically, and the result is checked against every
+// label; an edge it does not satisfy is split into basic relations and the
+// search goes on, so the answer never rests on the theorem alone.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coba/temporal/network.hpp"
+#include "coba/temporal/path_consistency.hpp"
+#include "coba/temporal/semantics.hpp"
+#include "coba/temporal/tracer.hpp"
+
+namespace coba::temporal {
+
+enum class SolveStatus { Consistent, Inconsistent, Unknown };
+
+[[nodiscard]] const char* to_string(SolveStatus status);
+
+struct SolveOptions {
+  std::uint64_t node_limit = 0;  ///< 0: none. Nodes are split decisions.
+  double time_limit_s = 0.0;     ///< 0: none.
+  /// Split every remaining edge into basic relations instead of realising the
+  /// ORD-Horn closure directly (slow; tests compare the two).
+  bool realise_by_splitting_only = false;
+};
+
+struct SolveStats {
+  std::uint64_t nodes = 0;         ///< split decisions (branches tried)
+  std::uint64_t backtracks = 0;    ///< branches refuted
+  std::uint64_t split_edges = 0;   ///< edges not ORD-Horn after the first closure
+  std::uint64_t realisation_attempts = 0;
+  std::uint64_t basic_splits = 0;  ///< edges split into basics during realisation
+  PcStats pc;
+  double seconds = 0.0;
+};
+
+/// Result of solve(). Invariants: Consistent ⇒ endpoints.size() == n and they
+/// satisfy every input relation; Inconsistent ⇒ the tracer (if any) received
+/// a complete refutation; Unknown ⇒ `reason` says which limit stopped it.
+struct SolveResult {
+  SolveStatus status = SolveStatus::Unknown;
+  std::vector<Endpoints> endpoints;
+  std::string reason;
+  SolveStats stats;
+};
+
+[[nodiscard]] SolveResult solve(const Network& input, const SolveOptions& options = {},
+                                ProofTracer* tracer = nullptr);
+
+/// The scenario realised by endpoints: every pair's basic relation.
+[[nodiscard]] Network scenario_of(const Network& input, const std::vector<Endpoints>& endpoints);
+
+/// True when the endpoints fit the sorts and satisfy every relation of `net`.
+[[nodiscard]] bool satisfies(const Network& net, const std::vector<Endpoints>& endpoints);
+
+}  // namespace coba::temporal

@@ -1,0 +1,263 @@
+#include <cctype>
+#include <charconv>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include "coba/temporal/io.hpp"
+
+namespace coba::temporal {
+
+std::string InputError::describe() const {
+  std::string out = source;
+  if (line > 0) out += ":" + std::to_string(line);
+  if (!path.empty()) out += ": at " + path;
+  return out + ": " + message;
+}
+
+namespace {
+
+std::vector<std::string_view> tokens_of(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t pos = 0;
+  while (pos < line.size()) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t' || line[pos] == '\r')) ++pos;
+    if (pos >= line.size()) break;
+    std::size_t end = pos;
+    while (end < line.size() && line[end] != ' ' && line[end] != '\t' && line[end] != '\r') ++end;
+    out.push_back(line.substr(pos, end - pos));
+    pos = end;
+  }
+  return out;
+}
+
+bool parse_index(std::string_view token, long long& value) {
+  if (token.empty() || token.size() > 18) return false;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return ec == std::errc{} && ptr == token.data() + token.size();
+}
+
+// Splits "( < m )" and also the compact GQR spellings "(<" or "m)".
+std::vector<std::string_view> relation_tokens(const std::vector<std::string_view>& tokens, std::size_t from) {
+  std::vector<std::string_view> out;
+  for (std::size_t t = from; t < tokens.size(); ++t) {
+    std::string_view tok = tokens[t];
+    if (tok.size() > 1 && tok.front() == '(') {
+      out.push_back("(");
+      tok.remove_prefix(1);
+    }
+    if (tok.size() > 1 && tok.back() == ')') {
+      out.push_back(tok.substr(0, tok.size() - 1));
+      out.push_back(")");
+      continue;
+    }
+    out.push_back(tok);
+  }
+  return out;
+}
+
+class GqrReader {
+ public:
+  GqrReader(std::istream& in, std::string_view source) : in_(in) { result_.error.source = source; }
+
+  ReadResult run() {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      const auto tokens = tokens_of(line);
+      if (tokens.empty() || tokens[0].front() == '%') continue;
+      if (!open_ ? !header(tokens, line) : !body(tokens)) return std::move(result_);
+    }
+    if (in_.bad()) return fail("read error");
+    if (open_) return fail("network \"" + current_.name + "\" (header on line " + std::to_string(header_line_) +
+                           ") is not terminated: expected a line with '.'");
+    if (result_.networks.empty()) {
+      line_no_ = 0;
+      return fail("no network found: expected a header '<max index> #<name>'");
+    }
+    return std::move(result_);
+  }
+
+ private:
+  ReadResult fail(std::string message) {
+    result_.networks.clear();
+    result_.error.line = line_no_;
+    result_.error.message = std::move(message);
+    return std::move(result_);
+  }
+
+  bool header(const std::vector<std::string_view>& tokens, const std::string& line) {
+    long long max_index = 0;
+    if (!parse_index(tokens[0], max_index)) {
+      fail("expected a header '<max index> #<name>', found \"" + std::string(tokens[0]) + "\"");
+      return false;
+    }
+    if (max_index < 0) {
+      fail("the max index in the header must be >= 0, found " + std::to_string(max_index));
+      return false;
+    }
+    if (max_index >= kMaxVariables) {
+      fail("the header declares " + std::to_string(max_index + 1) + " variables; at most " +
+           std::to_string(kMaxVariables) + " are supported");
+      return false;
+    }
+    const std::size_t hash = line.find('#');
+    if (tokens.size() < 2 || tokens[1].front() != '#') {
+      fail("expected '#<name>' after the max index in the header");
+      return false;
+    }
+    std::string name = line.substr(hash + 1);
+    while (!name.empty() && (name.back() == '\r' || name.back() == ' ' || name.back() == '\t')) name.pop_back();
+    current_ = make_interval_network(static_cast<int>(max_index + 1), std::move(name));
+    seen_constraint_ = false;
+    open_ = true;
+    header_line_ = line_no_;
+    return true;
+  }
+
+  bool body(const std::vector<std::string_view>& tokens) {
+    if (tokens[0] == ".") {
+      if (tokens.size() > 1) {
+        fail("unexpected \"" + std::string(tokens[1]) + "\" after '.'");
+        return false;
+      }
+      result_.networks.push_back(std::move(current_));
+      open_ = false;
+      return true;
+    }
+    if (tokens[0] == "points") return points(tokens);
+    return constraint(tokens);
+  }
+
+  bool index_of(std::string_view token, const char* what, int& out) {
+    long long value = 0;
+    if (!parse_index(token, value)) {
+      fail(std::string("expected ") + what + " (an integer index), found \"" + std::string(token) + "\"");
+      return false;
+    }
+    if (value < 0 || value >= current_.size()) {
+      fail(std::string(what) + " " + std::to_string(value) + " is out of range: the header declares indices 0.." +
+           std::to_string(current_.size() - 1));
+      return false;
+    }
+    out = static_cast<int>(value);
+    return true;
+  }
+
+  bool points(const std::vector<std::string_view>& tokens) {
+    if (seen_constraint_) {
+      fail("a 'points' line must come before the network's constraints");
+      return false;
+    }
+    if (tokens.size() < 2) {
+      fail("expected one or more variable indices after 'points'");
+      return false;
+    }
+    std::vector<Sort> sorts = current_.sorts;
+    for (std::size_t t = 1; t < tokens.size(); ++t) {
+      int v = 0;
+      if (!index_of(tokens[t], "a point index", v)) return false;
+      sorts[static_cast<std::size_t>(v)] = Sort::Point;
+    }
+    current_ = make_network(std::move(sorts), std::move(current_.name));
+    return true;
+  }
+
+  bool constraint(const std::vector<std::string_view>& tokens) {
+    int i = 0, j = 0;
+    if (!index_of(tokens[0], "the first variable", i)) return false;
+    if (tokens.size() < 2) {
+      fail("expected '<i> <j> ( <relations> )'");
+      return false;
+    }
+    if (!index_of(tokens[1], "the second variable", j)) return false;
+    if (i == j) {
+      fail("a constraint must relate two distinct variables, found " + std::to_string(i) + " and " + std::to_string(j));
+      return false;
+    }
+    const auto rel_tokens = relation_tokens(tokens, 2);
+    if (rel_tokens.empty() || rel_tokens.front() != "(") {
+      fail("expected '(' to open the relation after \"" + std::to_string(i) + " " + std::to_string(j) + "\"");
+      return false;
+    }
+    Relation rel{};
+    const SortPair pair = current_.pair(i, j);
+    std::size_t t = 1;
+    for (; t < rel_tokens.size() && rel_tokens[t] != ")"; ++t) {
+      const auto basic = parse_basic(pair, rel_tokens[t]);
+      if (!basic) {
+        std::string names;
+        for (int b = 0; b < basic_count(pair); ++b) names += std::string(b ? " " : "") + std::string(basic_name(pair, b));
+        fail("unknown relation \"" + std::string(rel_tokens[t]) + "\" between " + kind(pair) + "; expected one of: " + names);
+        return false;
+      }
+      rel |= Relation::basic(*basic);
+    }
+    if (t == rel_tokens.size()) {
+      fail("expected ')' to close the relation");
+      return false;
+    }
+    if (t + 1 != rel_tokens.size()) {
+      fail("unexpected \"" + std::string(rel_tokens[t + 1]) + "\" after ')'");
+      return false;
+    }
+    constrain(current_, i, j, rel);
+    seen_constraint_ = true;
+    return true;
+  }
+
+  static std::string kind(SortPair pair) {
+    static constexpr const char* kKinds[] = {"two intervals", "an interval and a point", "a point and an interval",
+                                             "two points"};
+    return kKinds[pair.index()];
+  }
+
+  std::istream& in_;
+  ReadResult result_;
+  Network current_;
+  bool open_ = false;
+  bool seen_constraint_ = false;
+  int line_no_ = 0;
+  int header_line_ = 0;
+};
+
+}  // namespace
+
+ReadResult read_gqr(std::istream& in, std::string_view source) { return GqrReader(in, source).run(); }
+
+ReadResult read_network_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ReadResult r;
+    r.error.source = path;
+    r.error.message = "cannot open the file";
+    return r;
+  }
+  int c = 0;
+  while ((c = in.peek()) != EOF && std::isspace(c) != 0) in.get();
+  in.clear();
+  in.seekg(0);
+  return (c == '{' || c == '[') ? read_json(in, path) : read_gqr(in, path);
+}
+
+void write_gqr(std::ostream& out, const Network& net) {
+  out << net.size() - 1 << " #" << net.name << '\n';
+  bool any_point = false;
+  for (int i = 0; i < net.size(); ++i) {
+    if (net.sorts[static_cast<std::size_t>(i)] != Sort::Point) continue;
+    out << (any_point ? " " : "points ") << i;
+    any_point = true;
+  }
+  if (any_point) out << '\n';
+  for (int i = 0; i < net.size(); ++i) {
+    for (int j = i + 1; j < net.size(); ++j) {
+      const Relation r = net.at(i, j);
+      if (r == Relation::universal(net.pair(i, j))) continue;
+      out << i << ' ' << j << ' ' << format_relation(r, net.pair(i, j)) << '\n';
+    }
+  }
+  out << ".\n";
+}
+
+}  // namespace coba::temporal

@@ -1,0 +1,382 @@
+#include "coba/temporal/solve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+namespace coba::temporal {
+
+const char* to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::Consistent: return "consistent";
+    case SolveStatus::Inconsistent: return "inconsistent";
+    case SolveStatus::Unknown: return "unknown";
+  }
+  return "?";
+}
+
+bool satisfies(const Network& net, const std::vector<Endpoints>& endpoints) {
+  if (endpoints.size() != net.sorts.size()) return false;
+  for (int i = 0; i < net.size(); ++i) {
+    for (int j = i + 1; j < net.size(); ++j) {
+      const int b = basic_between(net.pair(i, j), endpoints[static_cast<std::size_t>(i)],
+                                  endpoints[static_cast<std::size_t>(j)]);
+      if (b < 0 || !net.at(i, j).has(b)) return false;
+    }
+  }
+  return true;
+}
+
+Network scenario_of(const Network& input, const std::vector<Endpoints>& endpoints) {
+  Network out = make_network(input.sorts, input.name);
+  for (int i = 0; i < input.size(); ++i) {
+    for (int j = i + 1; j < input.size(); ++j) {
+      const int b = basic_between(input.pair(i, j), endpoints[static_cast<std::size_t>(i)],
+                                  endpoints[static_cast<std::size_t>(j)]);
+      assign(out, i, j, b < 0 ? Relation{} : Relation::basic(b));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+using Edge = std::pair<int, int>;
+
+// Realises a path-consistent network as endpoints: the order forced by the
+// labels' endpoint projections, extended to a total order (distinct
+// components get distinct values). Returns the pairs whose label the result
+// violates; empty means `out` satisfies the network.
+std::vector<Edge> realise(const Network& net, std::vector<Endpoints>& out) {
+  const Algebra& alg = algebra();
+  const int n = net.size();
+  const int points = 2 * n;  // endpoint 2v is v-, 2v+1 is v+
+  std::vector<int> parent(static_cast<std::size_t>(points));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int a) {
+    while (parent[static_cast<std::size_t>(a)] != a) {
+      parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
+      a = parent[static_cast<std::size_t>(a)];
+    }
+    return a;
+  };
+  auto unite = [&](int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); };
+
+  constexpr unsigned kLess = 1, kEqual = 2, kGreater = 4;
+  auto endpoint = [](int v, unsigned q, bool second) {
+    // q: (x-,y-), (x-,y+), (x+,y-), (x+,y+)
+    const unsigned side = second ? (q & 1U) : (q >> 1U);
+    return 2 * v + static_cast<int>(side);
+  };
+  for (int v = 0; v < n; ++v) {
+    if (net.sorts[static_cast<std::size_t>(v)] == Sort::Point) unite(2 * v, 2 * v + 1);
+  }
+  for (int u = 0; u < n; ++u) {
+    for (int v = u + 1; v < n; ++v) {
+      const std::uint16_t proj = alg.endpoint_projection(net.at(u, v), net.pair(u, v));
+      for (unsigned q = 0; q < 4; ++q) {
+        if (((proj >> (3 * q)) & 7U) == kEqual) unite(endpoint(u, q, false), endpoint(v, q, true));
+      }
+    }
+  }
+
+  // Order edges between components: a -> b means a <= b (strict if flagged).
+  struct Arc {
+    int from, to;
+    bool strict;
+  };
+  std::vector<Arc> arcs;
+  for (int v = 0; v < n; ++v) {
+    if (net.sorts[static_cast<std::size_t>(v)] == Sort::Interval) arcs.push_back({find(2 * v), find(2 * v + 1), true});
+  }
+  for (int u = 0; u < n; ++u) {
+    for (int v = u + 1; v < n; ++v) {
+      const std::uint16_t proj = alg.endpoint_projection(net.at(u, v), net.pair(u, v));
+      for (unsigned q = 0; q < 4; ++q) {
+        const unsigned m = (proj >> (3 * q)) & 7U;
+        const int a = find(endpoint(u, q, false)), b = find(endpoint(v, q, true));
+        if (m == kEqual || a == b) continue;
+        if ((m & kGreater) == 0) arcs.push_back({a, b, m == kLess});
+        else if ((m & kLess) == 0) arcs.push_back({b, a, m == kGreater});
+      }
+    }
+  }
+
+  // Tarjan's strongly connected components (iterative) over the arcs.
+  std::vector<int> head(static_cast<std::size_t>(points) + 1, 0);
+  for (const Arc& a : arcs) ++head[static_cast<std::size_t>(a.from) + 1];
+  std::partial_sum(head.begin(), head.end(), head.begin());
+  std::vector<int> adj(arcs.size());
+  {
+    std::vector<int> fill(head.begin(), head.end() - 1);
+    for (const Arc& a : arcs) adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(a.from)]++)] = a.to;
+  }
+  std::vector<int> index(static_cast<std::size_t>(points), -1), low(static_cast<std::size_t>(points), 0),
+      comp(static_cast<std::size_t>(points), -1);
+  std::vector<int> stack, call, edge_pos(static_cast<std::size_t>(points), 0);
+  std::vector<char> on_stack(static_cast<std::size_t>(points), 0);
+  int counter = 0, components = 0;
+  for (int root = 0; root < points; ++root) {
+    if (find(root) != root || index[static_cast<std::size_t>(root)] >= 0) continue;
+    call.push_back(root);
+    index[static_cast<std::size_t>(root)] = low[static_cast<std::size_t>(root)] = counter++;
+    stack.push_back(root);
+    on_stack[static_cast<std::size_t>(root)] = 1;
+    edge_pos[static_cast<std::size_t>(root)] = head[static_cast<std::size_t>(root)];
+    while (!call.empty()) {
+      const int v = call.back();
+      const auto uv = static_cast<std::size_t>(v);
+      if (edge_pos[uv] < head[uv + 1]) {
+        const int w = adj[static_cast<std::size_t>(edge_pos[uv]++)];
+        const auto uw = static_cast<std::size_t>(w);
+        if (index[uw] < 0) {
+          index[uw] = low[uw] = counter++;
+          stack.push_back(w);
+          on_stack[uw] = 1;
+          edge_pos[uw] = head[uw];
+          call.push_back(w);
+        } else if (on_stack[uw] != 0) {
+          low[uv] = std::min(low[uv], index[uw]);
+        }
+        continue;
+      }
+      call.pop_back();
+      if (!call.empty()) {
+        const auto up = static_cast<std::size_t>(call.back());
+        low[up] = std::min(low[up], low[uv]);
+      }
+      if (low[uv] == index[uv]) {
+        int w = -1;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[static_cast<std::size_t>(w)] = 0;
+          comp[static_cast<std::size_t>(w)] = components;
+        } while (w != v);
+        ++components;
+      }
+    }
+  }
+  // Tarjan numbers components in reverse topological order.
+  out.assign(static_cast<std::size_t>(n), Endpoints{});
+  for (int v = 0; v < n; ++v) {
+    out[static_cast<std::size_t>(v)] = {components - comp[static_cast<std::size_t>(find(2 * v))],
+                                        components - comp[static_cast<std::size_t>(find(2 * v + 1))]};
+  }
+
+  std::vector<Edge> failing;
+  for (int u = 0; u < n; ++u) {
+    for (int v = u + 1; v < n; ++v) {
+      const int b = basic_between(net.pair(u, v), out[static_cast<std::size_t>(u)], out[static_cast<std::size_t>(v)]);
+      if (b < 0 || !net.at(u, v).has(b)) failing.emplace_back(u, v);
+    }
+  }
+  return failing;
+}
+
+class Search {
+ public:
+  Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
+      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer), alg_(algebra()) {}
+
+  SolveResult run();
+
+ private:
+  struct Frame {
+    int i = 0, j = 0;
+    std::vector<Relation> pieces;
+    std::size_t next = 0;
+    std::size_t mark = 0;
+    // Realisation frames work through a batch of edges that one realisation
+    // attempt left unsatisfied; `batch_next` is where the next frame resumes.
+    std::shared_ptr<const std::vector<Edge>> batch;
+    std::size_t batch_next = 0;
+  };
+
+  bool limit_reached(SolveResult& result);
+  bool pick_ord_horn_split(Frame& frame);
+  bool pick_basic_split(Frame& frame, SolveResult& result);
+  void basic_pieces(Frame& frame);
+
+  Network net_;
+  SolveOptions options_;
+  ProofTracer* tracer_;
+  PathConsistency pc_;
+  const Algebra& alg_;
+  std::vector<Edge> candidates_;
+  std::vector<Frame> frames_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+bool Search::limit_reached(SolveResult& result) {
+  if (options_.node_limit != 0 && result.stats.nodes >= options_.node_limit) {
+    result.reason = "node limit reached";
+    return true;
+  }
+  if (options_.time_limit_s > 0.0 && (result.stats.nodes & 63U) == 0) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed >= options_.time_limit_s) {
+      result.reason = "time limit reached";
+      return true;
+    }
+  }
+  return false;
+}
+
+// Phase 1: the candidate whose label is not ORD-Horn with the fewest pieces
+// (then the smallest label): fail first, branch least.
+bool Search::pick_ord_horn_split(Frame& frame) {
+  std::size_t best_pieces = ~std::size_t{0};
+  int best_size = 99;
+  bool found = false;
+  for (const auto& [i, j] : candidates_) {
+    const Relation r = net_.at(i, j);
+    const SortPair pair = net_.pair(i, j);
+    if (alg_.is_ord_horn(r, pair)) continue;
+    const std::size_t pieces = alg_.ord_horn_split(r, pair).size();
+    if (pieces < best_pieces || (pieces == best_pieces && r.size() < best_size)) {
+      best_pieces = pieces;
+      best_size = r.size();
+      frame.i = i;
+      frame.j = j;
+      found = true;
+    }
+  }
+  if (found) {
+    const auto split = alg_.ord_horn_split(net_.at(frame.i, frame.j), net_.pair(frame.i, frame.j));
+    frame.pieces.assign(split.begin(), split.end());
+  }
+  return found;
+}
+
+void Search::basic_pieces(Frame& frame) {
+  const Relation r = net_.at(frame.i, frame.j);
+  const SortPair pair = net_.pair(frame.i, frame.j);
+  frame.pieces.clear();
+  for (int b = 0; b < basic_count(pair); ++b) {
+    if (r.has(b)) frame.pieces.push_back(Relation::basic(b));
+  }
+  std::stable_sort(frame.pieces.begin(), frame.pieces.end(), [&](Relation a, Relation b) {
+    return alg_.dimension(pair, a.first()) > alg_.dimension(pair, b.first());
+  });
+}
+
+// Phase 2: realise; if some edges are left unsatisfied, split the next one of
+// them into basic relations. Returns false with result set when realised.
+bool Search::pick_basic_split(Frame& frame, SolveResult& result) {
+  std::shared_ptr<const std::vector<Edge>> batch;
+  std::size_t next = 0;
+  if (!frames_.empty() && frames_.back().batch) {
+    batch = frames_.back().batch;
+    next = frames_.back().batch_next;
+  }
+  for (;;) {
+    while (batch && next < batch->size()) {
+      const auto [i, j] = (*batch)[next++];
+      if (net_.at(i, j).is_basic()) continue;
+      frame.i = i;
+      frame.j = j;
+      frame.batch = batch;
+      frame.batch_next = next;
+      basic_pieces(frame);
+      ++result.stats.basic_splits;
+      return true;
+    }
+    // The batch is done (or there is none): try to realise this node.
+    std::vector<Endpoints> endpoints;
+    std::vector<Edge> failing;
+    if (options_.realise_by_splitting_only) {
+      for (int i = 0; i < net_.size(); ++i) {
+        for (int j = i + 1; j < net_.size(); ++j) {
+          if (!net_.at(i, j).is_basic()) failing.emplace_back(i, j);
+        }
+      }
+    }
+    if (failing.empty()) {
+      ++result.stats.realisation_attempts;
+      failing = realise(net_, endpoints);
+      if (failing.empty()) {
+        result.status = SolveStatus::Consistent;
+        result.endpoints = std::move(endpoints);
+        return false;
+      }
+      // An atomic path-consistent network always realises; failing edges of
+      // such a network would be a bug, not a search decision.
+      if (std::all_of(failing.begin(), failing.end(),
+                      [&](const Edge& e) { return net_.at(e.first, e.second).is_basic(); })) {
+        throw std::logic_error("solve: an atomic path-consistent network did not realise");
+      }
+    }
+    batch = std::make_shared<const std::vector<Edge>>(std::move(failing));
+    next = 0;
+  }
+}
+
+SolveResult Search::run() {
+  SolveResult result;
+  auto finish = [&](SolveStatus status) {
+    if (result.status != SolveStatus::Consistent) result.status = status;
+    result.stats.pc = pc_.stats();
+    result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return result;
+  };
+
+  const PcOutcome first = pc_.close();
+  if (!first.consistent) {
+    if (tracer_ != nullptr) tracer_->empty(first.empty_i, first.empty_j);
+    return finish(SolveStatus::Inconsistent);
+  }
+  for (int i = 0; i < net_.size(); ++i) {
+    for (int j = i + 1; j < net_.size(); ++j) {
+      if (!alg_.is_ord_horn(net_.at(i, j), net_.pair(i, j))) candidates_.emplace_back(i, j);
+    }
+  }
+  result.stats.split_edges = candidates_.size();
+  pc_.set_trail(true);
+
+  for (;;) {
+    // At a consistent node: open the next split, or realise and stop.
+    Frame frame;
+    if (!pick_ord_horn_split(frame) && !pick_basic_split(frame, result)) {
+      return finish(SolveStatus::Consistent);
+    }
+    frame.mark = pc_.mark();
+    if (tracer_ != nullptr) tracer_->begin_split(frame.i, frame.j);
+    frames_.push_back(std::move(frame));
+
+    // Try branches, backtracking through exhausted frames, until one holds.
+    for (;;) {
+      if (frames_.empty()) return finish(SolveStatus::Inconsistent);
+      Frame& top = frames_.back();
+      if (top.next == top.pieces.size()) {
+        if (tracer_ != nullptr) tracer_->end_split();
+        frames_.pop_back();
+        continue;
+      }
+      if (limit_reached(result)) return finish(SolveStatus::Unknown);
+      pc_.undo(top.mark);
+      const Relation piece = top.pieces[top.next++];
+      ++result.stats.nodes;
+      if (tracer_ != nullptr) tracer_->branch(piece);
+      const PcOutcome outcome = pc_.restrict(top.i, top.j, piece);
+      if (outcome.consistent) break;
+      ++result.stats.backtracks;
+      if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
+    }
+  }
+}
+
+}  // namespace
+
+SolveResult solve(const Network& input, const SolveOptions& options, ProofTracer* tracer) {
+  Search search(input, options, tracer);
+  SolveResult result = search.run();
+  if (result.status == SolveStatus::Consistent && !satisfies(input, result.endpoints)) {
+    throw std::logic_error("solve: the realised endpoints violate the input network");
+  }
+  return result;
+}
+
+}  // namespace coba::temporal

@@ -1,0 +1,21 @@
+find_package(GTest 1.12 CONFIG REQUIRED)
+find_package(rapidcheck CONFIG REQUIRED)
+include(GoogleTest)
+
+# coba_test(NAME SOURCES... DEPS ...): one gtest executable, tests discovered by CTest.
+function(coba_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} rapidcheck_gtest rapidcheck GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE COBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" COBA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  coba_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "COBA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(temporal)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/proofs/CMakeLists.txt)
+  add_subdirectory(proofs)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
+  add_subdirectory(apps)
+endif()
