@@ -1,1 +1,10 @@
-# placeholder until the CLI lands
+find_package(CLI11 2.1 CONFIG REQUIRED)
+
+configure_file(coba/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/coba/version.hpp @ONLY)
+
+add_executable(coba
+  coba/main.cpp coba/atomic_file.cpp coba/temporal_commands.cpp coba/proof_commands.cpp)
+target_include_directories(coba PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(coba PRIVATE coba::temporal coba::proofs CLI11::CLI11 fmt::fmt)
+coba_warnings(coba)
+install(TARGETS coba RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

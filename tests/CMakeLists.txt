@@ -19,3 +19,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+
+# find_package(coba) from an installed tree (sanitized libraries would need the
+# consumer to link the sanitizer runtimes, so only the plain build runs it).
+if(NOT COBA_SANITIZE)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSCRATCH=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS no-sanitize)
+endif()

@@ -84,7 +84,9 @@ class GqrReader {
     result_.networks.clear();
     result_.error.line = line_no_;
     result_.error.message = std::move(message);
-    return std::move(result_);
+    // A copy: header()/body() discard the return value and run() then
+    // returns result_, which must still hold the error.
+    return result_;
   }
 
   bool header(const std::vector<std::string_view>& tokens, const std::string& line) {

@@ -1,0 +1,259 @@
+// coba temporal pc | solve | gen
+#include <chrono>
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "coba/atomic_file.hpp"
+#include "coba/commands.hpp"
+#include "coba/temporal/generate.hpp"
+#include "coba/temporal/io.hpp"
+#include "coba/temporal/path_consistency.hpp"
+#include "coba/temporal/proof_writer.hpp"
+#include "coba/temporal/solve.hpp"
+
+namespace coba::apps {
+namespace {
+
+using namespace coba::temporal;
+
+struct PcOptions {
+  std::vector<std::string> files;
+  bool print = false;
+  bool json = false;
+  std::string proof;
+};
+
+struct SolveCommandOptions {
+  std::vector<std::string> files;
+  bool print_scenario = false;
+  bool print_endpoints = false;
+  bool json = false;
+  bool stats = false;
+  std::string proof;
+  std::uint64_t node_limit = 0;
+  double time_limit = 0.0;
+};
+
+struct GenOptions {
+  std::string model = "nebel";
+  int n = 20;
+  double degree = 9.5;
+  double label_size = 6.5;
+  int count = 1;
+  std::uint64_t seed = 1;
+  std::string output;
+};
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Reads every file; reports the first error and returns false.
+bool read_all(const std::vector<std::string>& files, std::vector<std::pair<std::string, Network>>& out) {
+  for (const std::string& file : files) {
+    ReadResult r = read_network_file(file);
+    if (!r.ok()) {
+      std::cerr << "coba: " << r.error.describe() << '\n';
+      return false;
+    }
+    for (Network& net : r.networks) out.emplace_back(file, std::move(net));
+  }
+  return true;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int run_pc(const PcOptions& opt) {
+  std::vector<std::pair<std::string, Network>> nets;
+  if (!read_all(opt.files, nets)) return kExitBadInput;
+  std::unique_ptr<AtomicFile> proof;
+  if (!opt.proof.empty()) {
+    proof = std::make_unique<AtomicFile>(opt.proof);
+    if (!proof->is_open()) {
+      std::cerr << "coba: cannot write " << opt.proof << '\n';
+      return kExitBadInput;
+    }
+  }
+  for (auto& [file, input] : nets) {
+    const auto start = std::chrono::steady_clock::now();
+    Network closed = input;
+    std::unique_ptr<ProofWriter> writer;
+    if (proof) writer = std::make_unique<ProofWriter>(input);
+    PcStats stats;
+    const PcOutcome outcome = enforce_path_consistency(closed, writer.get(), &stats);
+    const double secs = seconds_since(start);
+    if (!outcome.consistent && writer) {
+      writer->empty(outcome.empty_i, outcome.empty_j);
+      writer->write_unsat(proof->stream());
+    }
+    if (opt.json) {
+      fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"closed\": {}, \"seconds\": {:.6f}, "
+                 "\"edges_processed\": {}, \"revisions\": {}}}\n",
+                 json_string(file), json_string(input.name), outcome.consistent ? "null" : "false",
+                 outcome.consistent ? "true" : "false", secs, stats.edges_processed, stats.revisions);
+    } else {
+      // Path consistency closing a network does not prove it consistent, but
+      // this is the line GQR prints for it.
+      fmt::print("#{}: {}\n", input.name, outcome.consistent ? 1 : 0);
+    }
+    if (opt.print && outcome.consistent) {
+      std::ostringstream text;
+      write_gqr(text, closed);
+      fmt::print("{}", text.str());
+    }
+  }
+  std::string error;
+  if (proof && !proof->commit(error)) {
+    std::cerr << "coba: " << error << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+int run_solve(const SolveCommandOptions& opt) {
+  std::vector<std::pair<std::string, Network>> nets;
+  if (!read_all(opt.files, nets)) return kExitBadInput;
+  std::unique_ptr<AtomicFile> proof;
+  if (!opt.proof.empty()) {
+    proof = std::make_unique<AtomicFile>(opt.proof);
+    if (!proof->is_open()) {
+      std::cerr << "coba: cannot write " << opt.proof << '\n';
+      return kExitBadInput;
+    }
+  }
+  SolveOptions options;
+  options.node_limit = opt.node_limit;
+  options.time_limit_s = opt.time_limit;
+  for (auto& [file, input] : nets) {
+    std::unique_ptr<ProofWriter> writer;
+    if (proof) writer = std::make_unique<ProofWriter>(input);
+    const SolveResult result = solve(input, options, writer.get());
+    if (writer) {
+      if (result.status == SolveStatus::Consistent) writer->write_sat(proof->stream(), result.endpoints);
+      if (result.status == SolveStatus::Inconsistent) writer->write_unsat(proof->stream());
+    }
+    const SolveStats& s = result.stats;
+    if (opt.json) {
+      const char* verdict = result.status == SolveStatus::Consistent ? "true"
+                            : result.status == SolveStatus::Inconsistent ? "false" : "null";
+      fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
+                 "\"nodes\": {}, \"backtracks\": {}, \"split_edges\": {}, \"basic_splits\": {}, "
+                 "\"revisions\": {}{}}}\n",
+                 json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
+                 s.backtracks, s.split_edges, s.basic_splits, s.pc.revisions,
+                 result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
+    } else {
+      const char* verdict = result.status == SolveStatus::Consistent ? "1"
+                            : result.status == SolveStatus::Inconsistent ? "0" : "unknown";
+      fmt::print("#{}: {}{}\n", input.name, verdict, result.reason.empty() ? "" : " (" + result.reason + ")");
+    }
+    if (opt.stats) {
+      fmt::print(std::cerr,
+                 "nodes: {}\nbacktracks: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
+                 "edges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
+                 s.nodes, s.backtracks, s.split_edges, s.realisation_attempts, s.basic_splits, s.pc.edges_processed,
+                 s.pc.revisions, s.seconds);
+    }
+    if (result.status == SolveStatus::Consistent) {
+      if (opt.print_endpoints) {
+        for (std::size_t v = 0; v < result.endpoints.size(); ++v) {
+          fmt::print("{} {} {}\n", v, result.endpoints[v].lo, result.endpoints[v].hi);
+        }
+      }
+      if (opt.print_scenario) {
+        std::ostringstream text;
+        write_gqr(text, scenario_of(input, result.endpoints));
+        fmt::print("{}", text.str());
+      }
+    }
+  }
+  std::string error;
+  if (proof && !proof->commit(error)) {
+    std::cerr << "coba: " << error << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+int run_gen(const GenOptions& opt) {
+  if (opt.model != "nebel" && opt.model != "planted") {
+    std::cerr << "coba: --model must be 'nebel' or 'planted'\n";
+    return kExitBadInput;
+  }
+  std::ostringstream text;
+  for (int k = 0; k < opt.count; ++k) {
+    RandomNetworkParams p{opt.n, opt.degree, opt.label_size, opt.seed + static_cast<std::uint64_t>(k)};
+    const std::string name = fmt::format("{}-n{}-d{}-l{}-s{}", opt.model, opt.n, opt.degree, opt.label_size, p.seed);
+    write_gqr(text, opt.model == "nebel" ? random_network(p, name) : planted_network(p, name));
+  }
+  if (opt.output.empty() || opt.output == "-") {
+    std::cout << text.str();
+    return kExitOk;
+  }
+  AtomicFile out(opt.output);
+  out.stream() << text.str();
+  std::string error;
+  if (!out.is_open() || !out.commit(error)) {
+    std::cerr << "coba: cannot write " << opt.output << (error.empty() ? "" : ": " + error) << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_temporal_commands(CLI::App& app, int& exit_code) {
+  CLI::App* temporal = app.add_subcommand("temporal", "Qualitative and metric temporal networks");
+  temporal->require_subcommand(1);
+
+  auto pc_opt = std::make_shared<PcOptions>();
+  CLI::App* pc = temporal->add_subcommand("pc", "Enforce path consistency; prints '#<name>: 1' (closed) or ': 0' (refuted)");
+  pc->add_option("files", pc_opt->files, "GQR or JSON network files")->required()->check(CLI::ExistingFile);
+  pc->add_flag("--print", pc_opt->print, "Print each closed network (GQR format)");
+  pc->add_flag("--json", pc_opt->json, "One JSON object per network");
+  pc->add_option("--proof", pc_opt->proof, "Write refutation proofs of the refuted networks to this file");
+  pc->callback([pc_opt, &exit_code] { exit_code = run_pc(*pc_opt); });
+
+  auto solve_opt = std::make_shared<SolveCommandOptions>();
+  CLI::App* sv = temporal->add_subcommand("solve", "Decide consistency; prints '#<name>: 1' or ': 0' (or unknown at a limit)");
+  sv->add_option("files", solve_opt->files, "GQR or JSON network files")->required()->check(CLI::ExistingFile);
+  sv->add_flag("--print-scenario", solve_opt->print_scenario, "Print the consistent scenario (GQR format)");
+  sv->add_flag("--print-endpoints", solve_opt->print_endpoints, "Print 'var lo hi' for each variable of a solution");
+  sv->add_flag("--json", solve_opt->json, "One JSON object per network");
+  sv->add_flag("--stats", solve_opt->stats, "Print search statistics (name: value) to stderr");
+  sv->add_option("--proof", solve_opt->proof, "Write a proof per network (model or refutation) to this file");
+  sv->add_option("--node-limit", solve_opt->node_limit, "Stop with 'unknown' after this many search nodes (0: none)");
+  sv->add_option("--time-limit", solve_opt->time_limit, "Stop with 'unknown' after this many seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  sv->callback([solve_opt, &exit_code] { exit_code = run_solve(*solve_opt); });
+
+  auto gen_opt = std::make_shared<GenOptions>();
+  CLI::App* gen = temporal->add_subcommand("gen", "Write random networks in GQR format");
+  gen->add_option("--model", gen_opt->model, "nebel: A(n,d,l); planted: a hidden solution, always consistent")
+      ->capture_default_str();
+  gen->add_option("-n,--nodes", gen_opt->n, "Number of intervals")->check(CLI::Range(1, kMaxVariables))->capture_default_str();
+  gen->add_option("-d,--degree", gen_opt->degree, "Average degree: round(n*d/2) constrained pairs")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  gen->add_option("-l,--label-size", gen_opt->label_size, "Average label size (1..13)")
+      ->check(CLI::Range(1.0, 13.0))->capture_default_str();
+  gen->add_option("-c,--count", gen_opt->count, "Number of networks")->check(CLI::Range(1, 1000000))->capture_default_str();
+  gen->add_option("-s,--seed", gen_opt->seed, "Seed of the first network (the k-th uses seed+k)")->capture_default_str();
+  gen->add_option("-o,--output", gen_opt->output, "Output file (default: standard output)");
+  gen->callback([gen_opt, &exit_code] { exit_code = run_gen(*gen_opt); });
+}
+
+}  // namespace coba::apps

@@ -1,0 +1,119 @@
+// The coba command line, run as a user would: output lines, exit codes, and
+// error messages that name the file and the line.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+struct CommandRun {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CommandRun run(const std::string& args) {
+  const std::string command = std::string(COBA_EXE) + " " + args + " 2>&1";
+  CommandRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t got = 0;
+  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), got);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::filesystem::path scratch() {
+  auto dir = std::filesystem::path(COBA_BINARY_DIR) / "cli-test";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto path = scratch() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_NE(run("--help").output.find("temporal"), std::string::npos);
+  EXPECT_EQ(run("temporal solve --help").code, 0);
+  EXPECT_NE(run("temporal solve --help").output.find("--proof"), std::string::npos);
+  EXPECT_EQ(run("proof check --help").code, 0);
+  const CommandRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("coba "), std::string::npos);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("no-such-command").code, 2);
+}
+
+TEST(Cli, SolvePrintsGqrLines) {
+  const std::string file = write("two.gqr", "2 #cyc\n0 1 ( < )\n1 2 ( < )\n2 0 ( < )\n.\n1 #ok\n0 1 ( m )\n.\n");
+  const CommandRun r = run("temporal solve " + file);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output, "#cyc: 0\n#ok: 1\n");
+  const CommandRun pc = run("temporal pc " + file);
+  EXPECT_EQ(pc.output, "#cyc: 0\n#ok: 1\n");
+  const CommandRun js = run("temporal solve --json " + file);
+  EXPECT_NE(js.output.find("\"name\": \"cyc\", \"consistent\": false"), std::string::npos) << js.output;
+  EXPECT_NE(js.output.find("\"name\": \"ok\", \"consistent\": true"), std::string::npos) << js.output;
+  EXPECT_NE(js.output.find("\"seconds\""), std::string::npos);
+}
+
+TEST(Cli, ProofsWrittenAtomicallyAndChecked) {
+  const std::string file = write("p.gqr", "2 #cyc\n0 1 ( < )\n1 2 ( < )\n2 0 ( < )\n.\n1 #ok\n0 1 ( m )\n.\n");
+  const std::string proof = (scratch() / "p.proof").string();
+  ASSERT_EQ(run("temporal solve " + file + " --proof " + proof).code, 0);
+  const CommandRun check = run("proof check " + proof);
+  EXPECT_EQ(check.code, 0) << check.output;
+  EXPECT_NE(check.output.find("#cyc: unsat proof valid"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("#ok: sat proof valid"), std::string::npos) << check.output;
+  for (const auto& e : std::filesystem::directory_iterator(scratch())) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary file left: " << e.path();
+  }
+  // A forged model is rejected with exit code 1.
+  const std::string forged = write("forged.proof",
+                                   "qcn-proof 1\nname f\nvars 2\ncon 0 1 <\nsat\nx 0 5 6\nx 1 0 1\nend\n");
+  const CommandRun bad = run("proof check " + forged);
+  EXPECT_EQ(bad.code, 1) << bad.output;
+  EXPECT_EQ(run("proof check " + (scratch() / "missing.proof").string()).code, 2);
+}
+
+TEST(Cli, BadInputNamesFileAndLineAndExitsTwo) {
+  const std::string file = write("bad.gqr", "3 #x\n0 1 ( < )\n0 7 ( < )\n.\n");
+  const CommandRun r = run("temporal solve " + file);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(file + ":3:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("out of range"), std::string::npos) << r.output;
+  const CommandRun unknown = run("temporal pc " + write("bad2.gqr", "1 #x\n0 1 ( < zz )\n.\n"));
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find(":2:"), std::string::npos);
+  EXPECT_NE(unknown.output.find("unknown relation \"zz\""), std::string::npos) << unknown.output;
+  EXPECT_EQ(run("temporal solve /nonexistent/file.gqr").code, 2);
+}
+
+TEST(Cli, GenIsDeterministicAndReadable) {
+  const std::string a = (scratch() / "g1.gqr").string(), b = (scratch() / "g2.gqr").string();
+  ASSERT_EQ(run("temporal gen --model nebel -n 30 -d 9.5 -l 6.5 -c 3 -s 11 -o " + a).code, 0);
+  ASSERT_EQ(run("temporal gen --model nebel -n 30 -d 9.5 -l 6.5 -c 3 -s 11 -o " + b).code, 0);
+  std::ifstream fa(a), fb(b);
+  const std::string ta((std::istreambuf_iterator<char>(fa)), {}), tb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(ta, tb);
+  const CommandRun solved = run("temporal solve " + a);
+  EXPECT_EQ(solved.code, 0) << solved.output;
+  EXPECT_EQ(std::count(solved.output.begin(), solved.output.end(), '\n'), 3);
+  ASSERT_EQ(run("temporal gen --model planted -n 50 -d 12 -c 2 -s 3 -o " + a).code, 0);
+  const CommandRun planted = run("temporal solve --json " + a);
+  EXPECT_EQ(planted.output.find("\"consistent\": false"), std::string::npos) << planted.output;
+  EXPECT_EQ(std::count(planted.output.begin(), planted.output.end(), '\n'), 2);
+  EXPECT_EQ(run("temporal gen --model nope").code, 2);
+}
+
+}  // namespace

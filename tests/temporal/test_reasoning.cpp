@@ -1,0 +1,281 @@
+// Path consistency and solve against the brute-force oracle, with every answer
+// checked by the independent proof checker of proofs/.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "coba/proofs/qcn_checker.hpp"
+#include "coba/temporal/generate.hpp"
+#include "coba/temporal/io.hpp"
+#include "coba/temporal/path_consistency.hpp"
+#include "coba/temporal/proof_writer.hpp"
+#include "coba/temporal/random.hpp"
+#include "coba/temporal/solve.hpp"
+#include "oracle.hpp"
+
+namespace coba::temporal {
+namespace {
+
+using testing::Oracle;
+
+// A random network of intervals and points: `points` of the n variables
+// (chosen at random) are time points; each pair is constrained with
+// probability `density`, every basic kept with probability `keep`.
+Network random_mixed(int n, double density, double keep, bool with_points, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Sort> sorts(static_cast<std::size_t>(n), Sort::Interval);
+  if (with_points) {
+    for (auto& s : sorts) s = rng.chance(0.3) ? Sort::Point : Sort::Interval;
+  }
+  Network net = make_network(sorts, "mixed-" + std::to_string(seed));
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (!rng.chance(density)) continue;
+      Relation r{};
+      for (int b = 0; b < basic_count(net.pair(i, j)); ++b) {
+        if (rng.chance(keep)) r |= Relation::basic(b);
+      }
+      if (r.empty()) r = Relation::basic(static_cast<int>(rng.below(static_cast<std::uint64_t>(basic_count(net.pair(i, j))))));
+      assign(net, i, j, r);
+    }
+  }
+  return net;
+}
+
+// A complete network of intervals whose every label is outside ORD-Horn:
+// the family on which path consistency alone is fooled now and then.
+Network random_hard(int n, double keep, std::uint64_t seed) {
+  Rng rng(seed);
+  Network net = make_interval_network(n, "hard-" + std::to_string(seed));
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      Relation r{};
+      do {
+        r = {};
+        for (int b = 0; b < allen::kCount; ++b) {
+          if (rng.chance(keep)) r |= Relation::basic(b);
+        }
+      } while (r.empty() || algebra().is_ord_horn(r, kIntervalInterval));
+      assign(net, i, j, r);
+    }
+  }
+  return net;
+}
+
+std::string gqr_text(const Network& net) {
+  std::ostringstream out;
+  write_gqr(out, net);
+  return out.str();
+}
+
+// Checks a solve answer with the proofs/ checker; returns "" or what is wrong.
+std::string certify(const Network& input, const SolveOptions& options = {}) {
+  ProofWriter writer(input);
+  const SolveResult result = solve(input, options, &writer);
+  std::stringstream proof;
+  if (result.status == SolveStatus::Consistent) writer.write_sat(proof, result.endpoints);
+  else if (result.status == SolveStatus::Inconsistent) writer.write_unsat(proof);
+  else return "unknown";
+  const proofs::CheckReport report = proofs::check_proof_stream(proof, "proof");
+  if (!report.readable) return "unreadable proof: " + report.error;
+  if (report.proofs.size() != 1) return "expected one proof";
+  if (!report.proofs[0].valid) return "invalid proof: " + report.proofs[0].error;
+  return {};
+}
+
+std::string rerun_hint(const Network& net, std::uint64_t seed) {
+  const auto path = std::filesystem::path(COBA_BINARY_DIR) / ("failing-network-" + std::to_string(seed) + ".gqr");
+  std::ofstream(path) << gqr_text(net);
+  return "seed " + std::to_string(seed) + "; network written to " + path.string() + "; rerun: coba temporal solve " +
+         path.string();
+}
+
+TEST(PathConsistency, NeverRemovesARealisedBasicRelation) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const int n = 3 + static_cast<int>(seed % 2);
+    const Network input = random_mixed(n, 0.8, 0.5, seed % 3 == 0, seed);
+    Network closed = input;
+    const PcOutcome outcome = enforce_path_consistency(closed);
+    const std::vector<Relation> minimal = Oracle(input).minimal_labels();
+    const bool consistent = !minimal[1].empty();
+    if (!outcome.consistent) {
+      ASSERT_FALSE(consistent) << "PC refuted a consistent network; " << rerun_hint(input, seed);
+      continue;
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        if (i == j) continue;
+        ASSERT_TRUE(closed.at(i, j).contains(minimal[static_cast<std::size_t>(i * n + j)]))
+            << "PC removed a realised relation from " << i << "," << j << "; " << rerun_hint(input, seed);
+      }
+    }
+  }
+}
+
+TEST(PathConsistency, ClosedNetworkIsAFixpointAndKeepsInvariants) {
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    Network net = random_network({25, 6.0, 5.0, seed}, "a");
+    if (!enforce_path_consistency(net).consistent) continue;
+    ASSERT_EQ(check_invariants(net), "");
+    const int n = net.size();
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < n; ++k) {
+        for (int j = 0; j < n; ++j) {
+          if (i == j || j == k || i == k) continue;
+          ASSERT_TRUE(algebra().compose_allen(net.at(i, k), net.at(k, j)).contains(net.at(i, j)));
+        }
+      }
+    }
+  }
+}
+
+// The main oracle sweep: thousands of small networks, including ones on which
+// path consistency alone is fooled.
+TEST(Solve, AgreesWithBruteForceOracleAndIsCertified) {
+  int consistent = 0, inconsistent = 0, fooled = 0;
+  for (std::uint64_t seed = 1; seed <= 4000; ++seed) {
+    const int n = 2 + static_cast<int>(seed % 5);  // 2..6
+    const double keep = 0.2 + 0.1 * static_cast<double>(seed % 5);
+    const Network input = seed % 2 == 0 ? random_mixed(n, 0.9, keep, seed % 4 == 0, seed)
+                                        : random_hard(5 + static_cast<int>(seed % 4 / 2), 0.3, seed);
+    const bool expected = Oracle(input).consistent();
+    const SolveResult result = solve(input);
+    ASSERT_NE(result.status, SolveStatus::Unknown);
+    ASSERT_EQ(result.status == SolveStatus::Consistent, expected) << rerun_hint(input, seed);
+    const std::string problem = certify(input);
+    ASSERT_EQ(problem, "") << rerun_hint(input, seed);
+    if (expected) ++consistent;
+    else ++inconsistent;
+    Network closed = input;
+    if (!expected && enforce_path_consistency(closed).consistent) ++fooled;
+  }
+  EXPECT_GT(consistent, 300);
+  EXPECT_GT(inconsistent, 300);
+  EXPECT_GT(fooled, 0) << "the sweep must include networks that path consistency alone does not refute";
+  std::cout << "consistent " << consistent << ", inconsistent " << inconsistent << ", PC fooled " << fooled << '\n';
+}
+
+RC_GTEST_PROP(SolveProperty, MatchesOracleOnRandomSmallNetworks, ()) {
+  const int n = *rc::gen::inRange(2, 6);
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
+  const double keep = *rc::gen::element(0.2, 0.35, 0.5, 0.7);
+  const Network input = random_mixed(n, 0.9, keep, *rc::gen::arbitrary<bool>(), seed);
+  RC_ASSERT((solve(input).status == SolveStatus::Consistent) == Oracle(input).consistent());
+}
+
+TEST(Solve, PlantedNetworksAreConsistentInBothRealisationModes) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::vector<Endpoints> truth;
+    const Network input = planted_network({40, 12.0, 6.5, seed}, "planted", &truth);
+    ASSERT_TRUE(satisfies(input, truth));
+    for (const bool splitting_only : {false, true}) {
+      SolveOptions options;
+      options.realise_by_splitting_only = splitting_only;
+      const SolveResult result = solve(input, options);
+      ASSERT_EQ(result.status, SolveStatus::Consistent) << "seed " << seed;
+      ASSERT_TRUE(satisfies(input, result.endpoints));
+      ASSERT_EQ(certify(input, options), "") << "seed " << seed;
+    }
+  }
+}
+
+TEST(Solve, HardNebelNetworksAreCertifiedEitherWay) {
+  int counts[2] = {0, 0};
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Network input = random_network({40, 9.5, 6.5, seed}, "nebel");
+    const SolveResult result = solve(input);
+    ASSERT_NE(result.status, SolveStatus::Unknown);
+    ++counts[result.status == SolveStatus::Consistent ? 1 : 0];
+    ASSERT_EQ(certify(input), "") << "seed " << seed;
+  }
+  EXPECT_GT(counts[0] + counts[1], 0);
+}
+
+TEST(Solve, NodeLimitEndsWithUnknown) {
+  // A network that needs search: many non-ORD-Horn labels.
+  const Network input = random_network({60, 9.5, 6.5, 7}, "limit");
+  SolveOptions options;
+  options.node_limit = 1;
+  const SolveResult result = solve(input, options);
+  if (result.stats.split_edges > 0) {
+    EXPECT_EQ(result.status, SolveStatus::Unknown);
+    EXPECT_EQ(result.reason, "node limit reached");
+  }
+}
+
+TEST(Solve, TimeLimitEndsWithUnknownNotAHang) {
+  const Network input = random_network({150, 9.5, 6.5, 3}, "limit");
+  SolveOptions options;
+  options.time_limit_s = 1e-9;
+  const SolveResult result = solve(input, options);
+  EXPECT_TRUE(result.status == SolveStatus::Unknown || result.stats.nodes < 64);
+}
+
+TEST(Proofs, CorruptedRefutationIsRejected) {
+  // 0 < 1 < 2 < 3 < 0, with extra variables: refuted by PC alone.
+  Network net = make_interval_network(6, "cycle");
+  for (int i = 0; i < 4; ++i) assign(net, i, (i + 1) % 4, Relation::basic(allen::kBefore));
+  assign(net, 4, 5, Relation::basic(allen::kMeets));
+  ProofWriter writer(net);
+  Network work = net;
+  const PcOutcome outcome = enforce_path_consistency(work, &writer);
+  ASSERT_FALSE(outcome.consistent);
+  writer.empty(outcome.empty_i, outcome.empty_j);
+  std::stringstream text;
+  writer.write_unsat(text);
+  const std::string proof = text.str();
+  {
+    std::stringstream in(proof);
+    const auto report = proofs::check_proof_stream(in, "good");
+    ASSERT_TRUE(report.readable) << report.error;
+    ASSERT_TRUE(report.all_valid()) << report.proofs.at(0).error;
+  }
+  // Drop the revision that empties the relation: the refutation no longer holds.
+  std::vector<std::string> lines;
+  std::istringstream split(proof);
+  for (std::string line; std::getline(split, line);) lines.push_back(line);
+  std::size_t empty_line = 0;
+  while (lines[empty_line].rfind("empty", 0) != 0) ++empty_line;
+  std::vector<std::string> dropped = lines;
+  dropped.erase(dropped.begin() + static_cast<std::ptrdiff_t>(empty_line) - 1);
+  std::string bad;
+  for (const auto& l : dropped) bad += l + "\n";
+  std::stringstream in(bad);
+  const auto report = proofs::check_proof_stream(in, "bad");
+  ASSERT_TRUE(report.readable) << report.error;
+  EXPECT_FALSE(report.all_valid());
+  // A claimed model that breaks a constraint is rejected too.
+  std::stringstream model;
+  writer.write_sat(model, {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 1}, {1, 2}});
+  const auto sat = proofs::check_proof_stream(model, "model");
+  ASSERT_TRUE(sat.readable) << sat.error;
+  EXPECT_FALSE(sat.all_valid());
+}
+
+TEST(Regressions, ReplayEveryFileInTestsRegressTemporal) {
+  const auto dir = std::filesystem::path(COBA_SOURCE_DIR) / "tests" / "regress" / "temporal";
+  int replayed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".gqr") continue;
+    const ReadResult read = read_network_file(entry.path().string());
+    ASSERT_TRUE(read.ok()) << read.error.describe();
+    // The expected answer is the file name's prefix: sat-*.gqr or unsat-*.gqr.
+    const bool expect_sat = entry.path().filename().string().rfind("sat-", 0) == 0;
+    for (const Network& net : read.networks) {
+      const SolveResult result = solve(net);
+      EXPECT_EQ(result.status, expect_sat ? SolveStatus::Consistent : SolveStatus::Inconsistent) << entry.path();
+      EXPECT_EQ(certify(net), "") << entry.path();
+      if (net.size() <= 6) {
+        EXPECT_EQ(Oracle(net).consistent(), expect_sat) << entry.path();
+      }
+      ++replayed;
+    }
+  }
+  EXPECT_GT(replayed, 0);
+}
+
+}  // namespace
+}  // namespace coba::temporal
