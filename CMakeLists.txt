@@ -20,6 +20,15 @@ include(cmake/CobaTarget.cmake)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fmt 9 REQUIRED)
 
+# Relation sets are bitsets: popcount must be one instruction, not a libgcc call.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mpopcnt COBA_HAS_POPCNT)
+  if(COBA_HAS_POPCNT)
+    add_compile_options(-mpopcnt)
+  endif()
+endif()
+
 if(COBA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -1,5 +1,6 @@
 // coba temporal pc | solve | gen
 #include <chrono>
+#include <cstdio>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 #include <iostream>
@@ -90,9 +91,14 @@ int run_pc(const PcOptions& opt) {
   }
   for (auto& [file, input] : nets) {
     const auto start = std::chrono::steady_clock::now();
-    Network closed = input;
+    // The input is kept only when a proof must embed it.
+    std::unique_ptr<Network> kept;
     std::unique_ptr<ProofWriter> writer;
-    if (proof) writer = std::make_unique<ProofWriter>(input);
+    if (proof) {
+      kept = std::make_unique<Network>(input);
+      writer = std::make_unique<ProofWriter>(*kept);
+    }
+    Network closed = std::move(input);
     PcStats stats;
     const PcOutcome outcome = enforce_path_consistency(closed, writer.get(), &stats);
     const double secs = seconds_since(start);
@@ -103,13 +109,14 @@ int run_pc(const PcOptions& opt) {
     if (opt.json) {
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"closed\": {}, \"seconds\": {:.6f}, "
                  "\"edges_processed\": {}, \"revisions\": {}}}\n",
-                 json_string(file), json_string(input.name), outcome.consistent ? "null" : "false",
+                 json_string(file), json_string(closed.name), outcome.consistent ? "null" : "false",
                  outcome.consistent ? "true" : "false", secs, stats.edges_processed, stats.revisions);
     } else {
       // Path consistency closing a network does not prove it consistent, but
       // this is the line GQR prints for it.
-      fmt::print("#{}: {}\n", input.name, outcome.consistent ? 1 : 0);
+      fmt::print("#{}: {}\n", closed.name, outcome.consistent ? 1 : 0);
     }
+    std::fflush(stdout);
     if (opt.print && outcome.consistent) {
       std::ostringstream text;
       write_gqr(text, closed);
@@ -151,21 +158,22 @@ int run_solve(const SolveCommandOptions& opt) {
       const char* verdict = result.status == SolveStatus::Consistent ? "true"
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
-                 "\"nodes\": {}, \"backtracks\": {}, \"split_edges\": {}, \"basic_splits\": {}, "
-                 "\"revisions\": {}{}}}\n",
+                 "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
+                 "\"basic_splits\": {}, \"revisions\": {}{}}}\n",
                  json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
-                 s.backtracks, s.split_edges, s.basic_splits, s.pc.revisions,
+                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.pc.revisions,
                  result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
     } else {
       const char* verdict = result.status == SolveStatus::Consistent ? "1"
                             : result.status == SolveStatus::Inconsistent ? "0" : "unknown";
       fmt::print("#{}: {}{}\n", input.name, verdict, result.reason.empty() ? "" : " (" + result.reason + ")");
     }
+    std::fflush(stdout);  // a line per network as soon as it is decided
     if (opt.stats) {
       fmt::print(std::cerr,
-                 "nodes: {}\nbacktracks: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
+                 "nodes: {}\nbacktracks: {}\nrestarts: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
                  "edges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
-                 s.nodes, s.backtracks, s.split_edges, s.realisation_attempts, s.basic_splits, s.pc.edges_processed,
+                 s.nodes, s.backtracks, s.restarts, s.split_edges, s.realisation_attempts, s.basic_splits, s.pc.edges_processed,
                  s.pc.revisions, s.seconds);
     }
     if (result.status == SolveStatus::Consistent) {

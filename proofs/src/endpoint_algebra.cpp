@@ -178,12 +178,15 @@ Mask Algebra::compose_basic(Sort x, Sort z, Sort y, int b1, int b2) const {
 
 Mask Algebra::compose(Sort x, Sort z, Sort y, Mask r1, Mask r2) const {
   const auto& table = compose_[static_cast<std::size_t>(triple_index(x, z, y))];
+  const int n1 = basic_count(x, z), n2 = basic_count(z, y);
+  const Mask all = universal(x, y);
   Mask out = 0;
-  for (int k1 = 0; k1 < basic_count(x, z); ++k1) {
+  for (int k1 = 0; k1 < n1; ++k1) {
     if (!((r1 >> k1) & 1u)) continue;
-    for (int k2 = 0; k2 < basic_count(z, y); ++k2)
+    for (int k2 = 0; k2 < n2; ++k2)
       if ((r2 >> k2) & 1u)
         out = static_cast<Mask>(out | table[static_cast<std::size_t>(k1)][static_cast<std::size_t>(k2)]);
+    if (out == all) break;  // nothing more to add
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -119,7 +120,7 @@ class Parser {
   // Advances to the next meaningful line; at end of input the proof is missing its `end`.
   void next_line(std::string_view expected) {
     if (!lines_.next()) {
-      if (lines_.read_error()) throw SyntaxError{lines_.number(), "read error"};
+      if (lines_.read_error()) throw SyntaxError{lines_.number() + 1, "read error"};
       throw SyntaxError{lines_.number() + 1, "unexpected end of file: expected " + std::string(expected) +
                                                  " (missing `end` of the proof at line " +
                                                  std::to_string(verdict_.line) + ")"};
@@ -361,8 +362,17 @@ void Parser::parse_unsat() {
     return true;
   };
 
+  auto expected = [&]() -> std::string {
+    switch (state) {
+      case State::first_branch: return "`branch`";
+      case State::closed: return frames_.empty() ? "`end`" : "`branch` or `endsplit`";
+      case State::open: break;
+    }
+    return frames_.empty() ? "`r`, `empty`, `split` or `end`" : "`r`, `empty`, `split`, `branch` or `endsplit`";
+  };
+
   for (;;) {
-    next_line(frames_.empty() ? "`r`, `empty`, `split` or `end`" : "`r`, `empty`, `split`, `branch` or `endsplit`");
+    next_line(expected());
     const auto& t = lines_.tokens();
     const auto kw = lines_.keyword();
     const auto line = lines_.number();
@@ -442,10 +452,7 @@ void Parser::parse_unsat() {
       if (state == State::open) unrefuted(line);
       break;
     } else {
-      syntax("expected " +
-             std::string(frames_.empty() ? "`r`, `empty`, `split` or `end`"
-                                         : "`r`, `empty`, `split`, `branch` or `endsplit`") +
-             " in the refutation of an unsat proof, found " + quoted(kw));
+      syntax("expected " + expected() + " in the refutation of an unsat proof, found " + quoted(kw));
     }
   }
   net_.clear();
@@ -474,7 +481,7 @@ CheckReport check_proof_stream(std::istream& in, std::string_view source_name) {
       }
       report.proofs.push_back(parser.parse_proof());
     }
-    if (lines.read_error()) throw SyntaxError{lines.number(), "read error"};
+    if (lines.read_error()) throw SyntaxError{lines.number() + 1, "read error"};
     if (report.proofs.empty()) throw SyntaxError{std::max<std::uint64_t>(lines.number(), 1), "no proof in the input (expected `qcn-proof 1`)"};
   } catch (const SyntaxError& e) {
     report.readable = false;
@@ -487,6 +494,13 @@ CheckReport check_proof_stream(std::istream& in, std::string_view source_name) {
 }
 
 CheckReport check_proof_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    CheckReport report;
+    report.readable = false;
+    report.error = "cannot open " + path + ": is a directory";
+    return report;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     CheckReport report;

@@ -57,7 +57,6 @@ Algebra::Algebra() {
   derive_compositions();
   derive_converses();
   derive_subclasses();
-  derive_splits();
 }
 
 void Algebra::derive_compositions() {
@@ -105,6 +104,12 @@ void Algebra::derive_compositions() {
     fill(st.hl, st.a_hi_bits, 7, st.b_lo_bits, 0);
     fill(st.hh, st.a_hi_bits, 7, st.b_hi_bits, 7);
   }
+
+  const SplitTable& ii = split_[0];
+  std::copy(ii.ll.begin(), ii.ll.end(), allen_ll_.begin());
+  std::copy(ii.lh.begin(), ii.lh.end(), allen_lh_.begin());
+  std::copy(ii.hl.begin(), ii.hl.end(), allen_hl_.begin());
+  std::copy(ii.hh.begin(), ii.hh.end(), allen_hh_.begin());
 
   universal_absorbs_ = true;
   for (int t = 0; t < 8; ++t) {
@@ -219,6 +224,23 @@ void Algebra::derive_subclasses() {
       }
     }
 
+    // Weights: compositions with every basic relation of every third sort.
+    std::array<int, 13> basic_weight{};
+    for (int b = 0; b < n; ++b) {
+      for (const Sort third : kSorts) {
+        const SortTriple t{pair.x, pair.y, third};
+        for (int c = 0; c < basic_count({pair.y, third}); ++c) {
+          basic_weight[static_cast<std::size_t>(b)] += compose_basic(b, c, t).size();
+        }
+      }
+    }
+    auto& weight = weight_[static_cast<std::size_t>(p)];
+    weight.assign(static_cast<std::size_t>(all + 1U), 0);
+    for (unsigned r = 1; r <= all; ++r) {
+      const int low = std::countr_zero(r);
+      weight[r] = weight[r & (r - 1U)] + basic_weight[static_cast<std::size_t>(low)];
+    }
+
     auto& projection = projection_[static_cast<std::size_t>(p)];
     projection.assign(static_cast<std::size_t>(all + 1U), 0);
     for (unsigned r = 0; r <= all; ++r) {
@@ -260,7 +282,7 @@ void Algebra::derive_subclasses() {
   }
 }
 
-void Algebra::derive_splits() {
+void Algebra::derive_splits() const {
   for (int p = 0; p < 4; ++p) {
     const SortPair pair = pair_of(p);
     const unsigned all = (1U << basic_count(pair)) - 1U;
@@ -298,6 +320,7 @@ void Algebra::derive_splits() {
 }
 
 std::span<const Relation> Algebra::ord_horn_split(Relation rel, SortPair pair) const {
+  std::call_once(splits_once_, [this] { derive_splits(); });
   const auto& offsets = split_offset_[static_cast<std::size_t>(pair.index())];
   const auto& pieces = split_pieces_[static_cast<std::size_t>(pair.index())];
   return {pieces.data() + offsets[rel.bits], pieces.data() + offsets[rel.bits + 1U]};

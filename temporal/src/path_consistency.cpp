@@ -1,8 +1,11 @@
 #include "coba/temporal/path_consistency.hpp"
 
+#include <bit>
+#include <stdexcept>
+
 namespace coba::temporal {
 
-PathConsistency::PathConsistency(Network& net, ProofTracer* tracer)
+PathConsistency::PathConsistency(Network& net, ProofTracer* tracer, PcScope scope)
     : net_(net),
       tracer_(tracer),
       alg_(algebra()),
@@ -10,7 +13,97 @@ PathConsistency::PathConsistency(Network& net, ProofTracer* tracer)
       all_intervals_(net.all_intervals()),
       buckets_(14),
       queued_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0),
-      lowest_bucket_(14) {}
+      lowest_bucket_(14),
+      words_((static_cast<std::size_t>(n_) + 63) / 64),
+      constrained_(static_cast<std::size_t>(n_) * words_, 0) {
+  // Skipping universal relations is sound only because U ∘ r = U for every
+  // non-empty r, a property of the derived tables (checked by the tests).
+  if (!alg_.universal_absorbs()) throw std::logic_error("path consistency: U ∘ r != U in the derived algebra");
+  for (int i = 0; i < n_; ++i) {
+    for (int j = i + 1; j < n_; ++j) {
+      if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) mark_constrained(i, j, true);
+    }
+  }
+  if (scope == PcScope::Chordal) triangulate();
+}
+
+// Chordal completion by min-degree elimination: eliminating a vertex joins
+// its remaining neighbours pairwise (the fill edges).
+void PathConsistency::triangulate() {
+  complete_ = false;
+  scope_ = constrained_;
+  const auto n = static_cast<std::size_t>(n_);
+  std::vector<std::uint64_t> alive(words_, 0);
+  for (std::size_t v = 0; v < n; ++v) alive[v / 64] |= std::uint64_t{1} << (v % 64);
+  std::vector<std::uint64_t> remaining = scope_;  // adjacency among the not yet eliminated
+  auto degree_of = [&](std::size_t v) {
+    int d = 0;
+    for (std::size_t w = 0; w < words_; ++w) d += std::popcount(remaining[v * words_ + w] & alive[w]);
+    return d;
+  };
+  std::vector<int> degree(n);
+  for (std::size_t v = 0; v < n; ++v) degree[v] = degree_of(v);
+  std::vector<char> done(n, 0);
+  std::vector<std::size_t> neighbours;
+  for (std::size_t step = 0; step < n; ++step) {
+    std::size_t best = n;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (done[v] == 0 && (best == n || degree[v] < degree[best])) best = v;
+    }
+    done[best] = 1;
+    alive[best / 64] &= ~(std::uint64_t{1} << (best % 64));
+    neighbours.clear();
+    for (std::size_t w = 0; w < words_; ++w) {
+      for (std::uint64_t word = remaining[best * words_ + w] & alive[w]; word != 0; word &= word - 1) {
+        neighbours.push_back(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+      }
+    }
+    for (const std::size_t a : neighbours) {
+      for (const std::size_t b : neighbours) {
+        if (a >= b) continue;
+        const std::uint64_t bit_b = std::uint64_t{1} << (b % 64), bit_a = std::uint64_t{1} << (a % 64);
+        if ((remaining[a * words_ + b / 64] & bit_b) != 0) continue;
+        remaining[a * words_ + b / 64] |= bit_b;
+        remaining[b * words_ + a / 64] |= bit_a;
+        scope_[a * words_ + b / 64] |= bit_b;
+        scope_[b * words_ + a / 64] |= bit_a;
+      }
+    }
+    for (const std::size_t a : neighbours) degree[a] = degree_of(a);
+  }
+}
+
+bool PathConsistency::in_scope(int i, int j) const {
+  if (i == j) return false;
+  if (complete_) return true;
+  const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+  return ((scope_[ui * words_ + uj / 64] >> (uj % 64)) & 1U) != 0;
+}
+
+std::size_t PathConsistency::scope_edges() const {
+  const auto n = static_cast<std::size_t>(n_);
+  if (complete_) return n * (n - 1) / 2;
+  std::size_t count = 0;
+  for (const std::uint64_t w : scope_) count += static_cast<std::size_t>(std::popcount(w));
+  return count / 2;
+}
+
+void PathConsistency::widen_to_complete() {
+  complete_ = true;
+  scope_.clear();
+}
+
+void PathConsistency::mark_constrained(int i, int j, bool constrained) {
+  const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+  const std::uint64_t bit_j = std::uint64_t{1} << (uj % 64), bit_i = std::uint64_t{1} << (ui % 64);
+  if (constrained) {
+    constrained_[ui * words_ + uj / 64] |= bit_j;
+    constrained_[uj * words_ + ui / 64] |= bit_i;
+  } else {
+    constrained_[ui * words_ + uj / 64] &= ~bit_j;
+    constrained_[uj * words_ + ui / 64] &= ~bit_i;
+  }
+}
 
 void PathConsistency::push(int i, int j) {
   if (i > j) std::swap(i, j);
@@ -59,6 +152,8 @@ void PathConsistency::set(int i, int j, Relation rel) {
   if (trail_enabled_) {
     trail_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), net_.relations[ui * n + uj]});
   }
+  const Relation universal = Relation::universal(net_.pair(i, j));
+  if ((net_.relations[ui * n + uj] == universal) != (rel == universal)) mark_constrained(i, j, rel != universal);
   net_.relations[ui * n + uj] = rel;
   net_.relations[uj * n + ui] =
       all_intervals_ ? alg_.converse(rel, kIntervalInterval) : alg_.converse(rel, net_.pair(i, j));
@@ -70,6 +165,11 @@ void PathConsistency::undo(std::size_t mark) {
   while (trail_.size() > mark) {
     const TrailEntry e = trail_.back();
     trail_.pop_back();
+    const auto i = static_cast<int>(e.i), j = static_cast<int>(e.j);
+    const Relation universal = Relation::universal(net_.pair(i, j));
+    if ((net_.relations[std::size_t{e.i} * n + e.j] == universal) != (e.old == universal)) {
+      mark_constrained(i, j, e.old != universal);
+    }
     net_.relations[std::size_t{e.i} * n + e.j] = e.old;
     net_.relations[std::size_t{e.j} * n + e.i] =
         alg_.converse(e.old, net_.pair(static_cast<int>(e.i), static_cast<int>(e.j)));
@@ -80,7 +180,6 @@ template <bool kAllIntervals>
 PcOutcome PathConsistency::propagate() {
   const auto n = static_cast<std::size_t>(n_);
   Relation* const rel = net_.relations.data();
-  const bool skip_universal = alg_.universal_absorbs();
   int i = 0, j = 0;
   while (pop(i, j)) {
     ++stats_.edges_processed;
@@ -90,38 +189,50 @@ PcOutcome PathConsistency::propagate() {
     Relation* const row_j = rel + static_cast<std::size_t>(j) * n;
     const Sort si = net_.sorts[static_cast<std::size_t>(i)];
     const Sort sj = net_.sorts[static_cast<std::size_t>(j)];
-    for (int k = 0; k < n_; ++k) {
-      if (k == i || k == j) continue;
-      const Sort sk = kAllIntervals ? Sort::Interval : net_.sorts[static_cast<std::size_t>(k)];
-      Relation rik = row_i[k];
-      const Relation rjk = row_j[k];
-      // R_ik ← R_ik ∩ (R_ij ∘ R_jk)
-      if (!(skip_universal && rjk == Relation::universal({sj, sk}))) {
-        const Relation via = kAllIntervals ? alg_.compose_allen(rij, rjk) : alg_.compose(rij, rjk, {si, sj, sk});
-        const Relation narrowed = rik & via;
-        if (narrowed != rik) {
-          set(i, k, narrowed);
-          if (tracer_ != nullptr) tracer_->revise(i, k, j, narrowed);
-          if (narrowed.empty()) {
-            clear_queue();
-            return {false, i, k};
+    const std::uint64_t* const bits_i = constrained_.data() + static_cast<std::size_t>(i) * words_;
+    const std::uint64_t* const bits_j = constrained_.data() + static_cast<std::size_t>(j) * words_;
+    const std::uint64_t* const scope_i = complete_ ? nullptr : scope_.data() + static_cast<std::size_t>(i) * words_;
+    const std::uint64_t* const scope_j = complete_ ? nullptr : scope_.data() + static_cast<std::size_t>(j) * words_;
+    for (std::size_t w = 0; w < words_; ++w) {
+      // Only k with R_ik or R_jk constrained (and, in a chordal scope, both
+      // edges in it); a bit set while this word is processed belongs to the k
+      // being processed, so reading the word once is enough.
+      std::uint64_t candidates = bits_i[w] | bits_j[w];
+      if (!complete_) candidates &= scope_i[w] & scope_j[w];
+      for (std::uint64_t word = candidates; word != 0; word &= word - 1) {
+        const int k = static_cast<int>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+        if (k == i || k == j) continue;
+        const Sort sk = kAllIntervals ? Sort::Interval : net_.sorts[static_cast<std::size_t>(k)];
+        Relation rik = row_i[k];
+        const Relation rjk = row_j[k];
+        // R_ik ← R_ik ∩ (R_ij ∘ R_jk)
+        if (rjk != Relation::universal({sj, sk})) {
+          const Relation via = kAllIntervals ? alg_.compose_allen(rij, rjk) : alg_.compose(rij, rjk, {si, sj, sk});
+          const Relation narrowed = rik & via;
+          if (narrowed != rik) {
+            set(i, k, narrowed);
+            if (tracer_ != nullptr) tracer_->revise(i, k, j, narrowed);
+            if (narrowed.empty()) {
+              clear_queue();
+              return {false, i, k, j};
+            }
+            push(i, k);
+            rik = narrowed;
           }
-          push(i, k);
-          rik = narrowed;
         }
-      }
-      // R_jk ← R_jk ∩ (R_ji ∘ R_ik)
-      if (!(skip_universal && rik == Relation::universal({si, sk}))) {
-        const Relation via = kAllIntervals ? alg_.compose_allen(rji, rik) : alg_.compose(rji, rik, {sj, si, sk});
-        const Relation narrowed = rjk & via;
-        if (narrowed != rjk) {
-          set(j, k, narrowed);
-          if (tracer_ != nullptr) tracer_->revise(j, k, i, narrowed);
-          if (narrowed.empty()) {
-            clear_queue();
-            return {false, j, k};
+        // R_jk ← R_jk ∩ (R_ji ∘ R_ik)
+        if (rik != Relation::universal({si, sk})) {
+          const Relation via = kAllIntervals ? alg_.compose_allen(rji, rik) : alg_.compose(rji, rik, {sj, si, sk});
+          const Relation narrowed = rjk & via;
+          if (narrowed != rjk) {
+            set(j, k, narrowed);
+            if (tracer_ != nullptr) tracer_->revise(j, k, i, narrowed);
+            if (narrowed.empty()) {
+              clear_queue();
+              return {false, j, k, i};
+            }
+            push(j, k);
           }
-          push(j, k);
         }
       }
     }
@@ -134,7 +245,7 @@ PcOutcome PathConsistency::close() {
     for (int j = i + 1; j < n_; ++j) {
       const Relation r = net_.at(i, j);
       if (r.empty()) return {false, i, j};
-      if (!alg_.universal_absorbs() || r != Relation::universal(net_.pair(i, j))) push(i, j);
+      if (r != Relation::universal(net_.pair(i, j))) push(i, j);
     }
   }
   return all_intervals_ ? propagate<true>() : propagate<false>();

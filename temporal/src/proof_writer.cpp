@@ -11,6 +11,10 @@ void ProofWriter::revise(int a, int b, int c, Relation result) {
 }
 void ProofWriter::empty(int a, int b) { events_.push_back({Kind::Empty, a, b, -1, {}}); }
 void ProofWriter::begin_split(int i, int j) {
+  if (!searching_) {
+    searching_ = true;
+    search_begin_ = events_.size();
+  }
   events_.push_back({Kind::Split, i, j, -1, {}});
   split_stack_.emplace_back(i, j);
 }
@@ -18,6 +22,11 @@ void ProofWriter::branch(Relation piece) {
   const auto [i, j] = split_stack_.back();
   events_.push_back({Kind::Branch, i, j, -1, piece});
 }
+void ProofWriter::restart() {
+  if (searching_) events_.resize(search_begin_);
+  split_stack_.clear();
+}
+
 void ProofWriter::end_split() {
   events_.push_back({Kind::EndSplit, -1, -1, -1, {}});
   split_stack_.pop_back();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -176,10 +177,22 @@ std::vector<Edge> realise(const Network& net, std::vector<Endpoints>& out) {
   return failing;
 }
 
+// The Luby sequence 1 1 2 1 1 2 4 1 1 2 1 1 2 4 8 ... (index from 1).
+std::uint64_t luby(std::uint64_t i) {
+  for (;;) {
+    std::uint64_t k = 1;
+    while ((std::uint64_t{1} << k) - 1 < i) ++k;
+    if (i == (std::uint64_t{1} << k) - 1) return std::uint64_t{1} << (k - 1);
+    i -= (std::uint64_t{1} << (k - 1)) - 1;
+  }
+}
+
+constexpr std::uint64_t kRestartUnit = 64;  // backtracks
+
 class Search {
  public:
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
-      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer), alg_(algebra()) {}
+      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, PcScope::Chordal), alg_(algebra()) {}
 
   SolveResult run();
 
@@ -197,7 +210,8 @@ class Search {
 
   bool limit_reached(SolveResult& result);
   bool pick_ord_horn_split(Frame& frame);
-  bool pick_basic_split(Frame& frame, SolveResult& result);
+  enum class Pick { Split, Realised, Refuted };
+  Pick pick_basic_split(Frame& frame, SolveResult& result);
   void basic_pieces(Frame& frame);
 
   Network net_;
@@ -206,6 +220,21 @@ class Search {
   PathConsistency pc_;
   const Algebra& alg_;
   std::vector<Edge> candidates_;
+  // Refutation counts: per variable, and per edge (i < j, row-major).
+  std::vector<double> conflicts_;
+  std::vector<float> edge_weight_;
+  // A refutation empties (i, j) through k: the triangle's three edges share the blame.
+  void learn_conflict(const PcOutcome& outcome) {
+    const int n = net_.size();
+    auto bump = [&](int a, int b) {
+      if (a < 0 || b < 0) return;
+      if (a > b) std::swap(a, b);
+      edge_weight_[static_cast<std::size_t>(a * n + b)] += 1.0F;
+    };
+    bump(outcome.empty_i, outcome.empty_j);
+    bump(outcome.empty_i, outcome.empty_via);
+    bump(outcome.empty_via, outcome.empty_j);
+  }
   std::vector<Frame> frames_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
@@ -225,30 +254,35 @@ bool Search::limit_reached(SolveResult& result) {
   return false;
 }
 
-// Phase 1: the candidate whose label is not ORD-Horn with the fewest pieces
-// (then the smallest label): fail first, branch least.
+// Phase 1: fail first. The candidate (label not ORD-Horn) with the smallest
+// label relative to how often it took part in a refutation (dom/wdeg style:
+// the weight of the edge, and a little of its two variables'). Its pieces are
+// tried least constraining first: those whose compositions are largest.
 bool Search::pick_ord_horn_split(Frame& frame) {
-  std::size_t best_pieces = ~std::size_t{0};
-  int best_size = 99;
+  double best = std::numeric_limits<double>::infinity();
   bool found = false;
+  const auto n = static_cast<std::size_t>(net_.size());
   for (const auto& [i, j] : candidates_) {
     const Relation r = net_.at(i, j);
-    const SortPair pair = net_.pair(i, j);
-    if (alg_.is_ord_horn(r, pair)) continue;
-    const std::size_t pieces = alg_.ord_horn_split(r, pair).size();
-    if (pieces < best_pieces || (pieces == best_pieces && r.size() < best_size)) {
-      best_pieces = pieces;
-      best_size = r.size();
+    if (alg_.is_ord_horn(r, net_.pair(i, j))) continue;
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    const double weight = 1.0 + edge_weight_[ui * n + uj] + 0.1 * (conflicts_[ui] + conflicts_[uj]);
+    const double score = static_cast<double>(r.size()) / weight;
+    if (score < best) {
+      best = score;
       frame.i = i;
       frame.j = j;
       found = true;
     }
   }
-  if (found) {
-    const auto split = alg_.ord_horn_split(net_.at(frame.i, frame.j), net_.pair(frame.i, frame.j));
-    frame.pieces.assign(split.begin(), split.end());
-  }
-  return found;
+  if (!found) return false;
+  const SortPair pair = net_.pair(frame.i, frame.j);
+  const auto split = alg_.ord_horn_split(net_.at(frame.i, frame.j), pair);
+  frame.pieces.assign(split.begin(), split.end());
+  std::stable_sort(frame.pieces.begin(), frame.pieces.end(), [&](Relation a, Relation b) {
+    return alg_.composition_weight(a, pair) > alg_.composition_weight(b, pair);
+  });
+  return true;
 }
 
 void Search::basic_pieces(Frame& frame) {
@@ -264,8 +298,8 @@ void Search::basic_pieces(Frame& frame) {
 }
 
 // Phase 2: realise; if some edges are left unsatisfied, split the next one of
-// them into basic relations. Returns false with result set when realised.
-bool Search::pick_basic_split(Frame& frame, SolveResult& result) {
+// them into basic relations. Realised: `result` holds the endpoints.
+Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
   std::shared_ptr<const std::vector<Edge>> batch;
   std::size_t next = 0;
   if (!frames_.empty() && frames_.back().batch) {
@@ -282,7 +316,7 @@ bool Search::pick_basic_split(Frame& frame, SolveResult& result) {
       frame.batch_next = next;
       basic_pieces(frame);
       ++result.stats.basic_splits;
-      return true;
+      return Pick::Split;
     }
     // The batch is done (or there is none): try to realise this node.
     std::vector<Endpoints> endpoints;
@@ -300,13 +334,25 @@ bool Search::pick_basic_split(Frame& frame, SolveResult& result) {
       if (failing.empty()) {
         result.status = SolveStatus::Consistent;
         result.endpoints = std::move(endpoints);
-        return false;
+        return Pick::Realised;
       }
-      // An atomic path-consistent network always realises; failing edges of
-      // such a network would be a bug, not a search decision.
       if (std::all_of(failing.begin(), failing.end(),
                       [&](const Edge& e) { return net_.at(e.first, e.second).is_basic(); })) {
-        throw std::logic_error("solve: an atomic path-consistent network did not realise");
+        // Every edge it failed on is basic: partial path consistency was not
+        // enough here. Close over the complete graph, which decides atomic
+        // networks; from now on the search uses it.
+        pc_.widen_to_complete();
+        ++result.stats.widenings;
+        const std::uint64_t revisions_before = pc_.stats().revisions;
+        const PcOutcome closed = pc_.close();
+        if (!closed.consistent) {
+          if (tracer_ != nullptr) tracer_->empty(closed.empty_i, closed.empty_j);
+          return Pick::Refuted;
+        }
+        if (pc_.stats().revisions == revisions_before) {
+          throw std::logic_error("solve: an atomic path-consistent network did not realise");
+        }
+        continue;
       }
     }
     batch = std::make_shared<const std::vector<Edge>>(std::move(failing));
@@ -334,17 +380,29 @@ SolveResult Search::run() {
     }
   }
   result.stats.split_edges = candidates_.size();
+  result.stats.scope_edges = pc_.scope_edges();
+  conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
+  edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
   pc_.set_trail(true);
+  const std::size_t root_mark = pc_.mark();
+  // Restarts after a Luby sequence of backtrack budgets: the conflict weights
+  // learnt so far steer the next descent; the growing budgets keep it complete.
+  std::uint64_t luby_index = 1;
+  std::uint64_t budget = kRestartUnit * luby(luby_index);
+  std::uint64_t backtracks_at_restart = 0;
 
   for (;;) {
     // At a consistent node: open the next split, or realise and stop.
     Frame frame;
-    if (!pick_ord_horn_split(frame) && !pick_basic_split(frame, result)) {
-      return finish(SolveStatus::Consistent);
+    const Pick pick = pick_ord_horn_split(frame) ? Pick::Split : pick_basic_split(frame, result);
+    if (pick == Pick::Realised) return finish(SolveStatus::Consistent);
+    if (pick == Pick::Split) {
+      frame.mark = pc_.mark();
+      if (tracer_ != nullptr) tracer_->begin_split(frame.i, frame.j);
+      frames_.push_back(std::move(frame));
+    } else {
+      ++result.stats.backtracks;  // this node was refuted: on to the next branch
     }
-    frame.mark = pc_.mark();
-    if (tracer_ != nullptr) tracer_->begin_split(frame.i, frame.j);
-    frames_.push_back(std::move(frame));
 
     // Try branches, backtracking through exhausted frames, until one holds.
     for (;;) {
@@ -363,7 +421,19 @@ SolveResult Search::run() {
       const PcOutcome outcome = pc_.restrict(top.i, top.j, piece);
       if (outcome.consistent) break;
       ++result.stats.backtracks;
+      learn_conflict(outcome);
+      conflicts_[static_cast<std::size_t>(outcome.empty_i)] += 1.0;
+      conflicts_[static_cast<std::size_t>(outcome.empty_j)] += 1.0;
       if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
+      if (options_.restarts && result.stats.backtracks - backtracks_at_restart >= budget) {
+        pc_.undo(root_mark);
+        frames_.clear();
+        if (tracer_ != nullptr) tracer_->restart();
+        ++result.stats.restarts;
+        backtracks_at_restart = result.stats.backtracks;
+        budget = kRestartUnit * luby(++luby_index);
+        break;
+      }
     }
   }
 }

@@ -1,6 +1,7 @@
 #include "coba/temporal/stn.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace coba::temporal {
@@ -66,6 +67,14 @@ StnResult solve_stn(const Stn& stn, double max_gap) {
     const double slack = c.bound - (f.c - t.c);                      // >= 0
     const double rate = static_cast<double>((f.s - t.s) - (c.strict ? -1L : 0L));
     if (rate > 0.0 && slack > 0.0) gap = std::min(gap, slack / rate);
+  }
+  // Round down to a power of two: any gap in (0, limit] keeps every
+  // constraint, and a dyadic one makes -c - s·gap exact, so a constraint that
+  // is tight (e.g. with a limit of 1/3) is not broken by rounding.
+  if (gap > 0.0) {
+    int exponent = 0;
+    (void)std::frexp(gap, &exponent);
+    gap = std::ldexp(1.0, exponent - 1);
   }
   result.consistent = true;
   result.gap = gap;

@@ -1,1 +1,5 @@
 coba_test(test_temporal_algebra SOURCES test_algebra.cpp DEPS coba::temporal)
+coba_test(test_temporal_io SOURCES test_io.cpp DEPS coba::temporal)
+coba_test(test_temporal_stn SOURCES test_stn.cpp DEPS coba::temporal)
+coba_test(test_temporal_metric SOURCES test_metric.cpp DEPS coba::temporal)
+coba_test(test_temporal_reasoning SOURCES test_reasoning.cpp DEPS coba::temporal coba::proofs)

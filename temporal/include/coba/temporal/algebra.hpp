@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -37,9 +38,13 @@ class Algebra {
   [[nodiscard]] Relation compose(Relation a, Relation b, SortTriple sorts) const {
     return split_[static_cast<std::size_t>(sorts.index())].compose(a, b);
   }
-  /// Allen composition (all three variables intervals): the hot path.
+  /// Allen composition (all three variables intervals): the hot path, with
+  /// the split at bit 7 fixed at compile time.
   [[nodiscard]] Relation compose_allen(Relation a, Relation b) const {
-    return split_[0].compose(a, b);
+    const unsigned a_lo = a.bits & 127U, a_hi = static_cast<unsigned>(a.bits) >> 7;
+    const unsigned b_lo = b.bits & 127U, b_hi = static_cast<unsigned>(b.bits) >> 7;
+    return {static_cast<std::uint16_t>(allen_ll_[(a_lo << 7) | b_lo] | allen_lh_[(a_lo << 6) | b_hi] |
+                                       allen_hl_[(a_hi << 7) | b_lo] | allen_hh_[(a_hi << 6) | b_hi])};
   }
   /// Composition of two basic relations, from the derived basic table.
   [[nodiscard]] Relation compose_basic(int a, int b, SortTriple sorts) const {
@@ -65,6 +70,13 @@ class Algebra {
   /// A small cover of `rel` by ORD-Horn relations (each a subset of rel),
   /// largest first. {rel} itself when rel is ORD-Horn; empty for ∅.
   [[nodiscard]] std::span<const Relation> ord_horn_split(Relation rel, SortPair pair) const;
+
+  /// How little a relation constrains: the summed sizes of the compositions
+  /// of its basic relations with every basic relation (a larger weight leaves
+  /// more possibilities to the rest of a network).
+  [[nodiscard]] int composition_weight(Relation rel, SortPair pair) const {
+    return weight_[static_cast<std::size_t>(pair.index())][rel.bits];
+  }
 
   /// Dimension of a basic relation: how many of y's endpoints are free given
   /// x's (2 for < o d ..., 1 for m s f ..., 0 for =). Higher is "more generic".
@@ -104,16 +116,22 @@ class Algebra {
   void derive_compositions();
   void derive_converses();
   void derive_subclasses();
-  void derive_splits();
+  void derive_splits() const;  // on first use of ord_horn_split: only search needs it
 
   std::array<std::vector<Relation>, 8> basic_composition_;  // [triple][a*13+b]
   std::array<SplitTable, 8> split_;
+  std::array<std::uint16_t, 128 * 128> allen_ll_{};
+  std::array<std::uint16_t, 128 * 64> allen_lh_{};
+  std::array<std::uint16_t, 64 * 128> allen_hl_{};
+  std::array<std::uint16_t, 64 * 64> allen_hh_{};
   std::array<std::vector<Relation>, 4> converse_;           // [pair][bits]
   std::array<std::vector<std::uint8_t>, 4> ord_horn_;       // [pair][bits]
   std::array<std::vector<std::uint8_t>, 4> pointisable_;    // [pair][bits]
   std::array<std::vector<std::uint16_t>, 4> projection_;    // [pair][bits]
-  std::array<std::vector<std::uint32_t>, 4> split_offset_;  // [pair][bits], size+1
-  std::array<std::vector<Relation>, 4> split_pieces_;
+  std::array<std::vector<int>, 4> weight_;                  // [pair][bits]
+  mutable std::once_flag splits_once_;
+  mutable std::array<std::vector<std::uint32_t>, 4> split_offset_;  // [pair][bits], size+1
+  mutable std::array<std::vector<Relation>, 4> split_pieces_;
   std::array<std::array<int, 13>, 4> dimension_{};
   bool universal_absorbs_ = false;
 };

@@ -26,12 +26,25 @@ struct PcOutcome {
   bool consistent = true;
   int empty_i = -1;
   int empty_j = -1;
+  int empty_via = -1;  ///< the k of the revision that emptied (i, j); -1 if none
 };
+
+/// Which triangles path consistency revises.
+///  Complete: every triangle of the complete graph (classic PC; the closure
+///    GQR computes).
+///  Chordal: only triangles of a chordal completion of the constraint graph
+///    (partial path consistency). The relations outside it stay universal.
+///    For ORD-Horn networks it decides consistency just as PC does (ORD-Horn
+///    has the patchwork property), at a cost that follows the sparse graph
+///    instead of n².
+enum class PcScope { Complete, Chordal };
 
 class PathConsistency {
  public:
-  /// Works on `net` in place; `net` must outlive the engine.
-  explicit PathConsistency(Network& net, ProofTracer* tracer = nullptr);
+  /// Works on `net` in place; `net` must outlive the engine. A chordal scope
+  /// triangulates the graph of `net`'s constrained pairs (min-degree
+  /// elimination); later restrictions must stay on its edges.
+  explicit PathConsistency(Network& net, ProofTracer* tracer = nullptr, PcScope scope = PcScope::Complete);
 
   /// Queues every constrained edge and propagates: the closure of the network.
   PcOutcome close();
@@ -45,6 +58,12 @@ class PathConsistency {
   void undo(std::size_t mark);
 
   [[nodiscard]] const PcStats& stats() const { return stats_; }
+  /// True when (i, j) is an edge of the graph whose triangles are revised.
+  [[nodiscard]] bool in_scope(int i, int j) const;
+  /// Number of edges i < j in scope (n(n-1)/2 for the complete graph).
+  [[nodiscard]] std::size_t scope_edges() const;
+  /// Switches to the complete graph (from now on, classic PC).
+  void widen_to_complete();
   [[nodiscard]] const Network& network() const { return net_; }
 
  private:
@@ -58,6 +77,8 @@ class PathConsistency {
   template <bool kAllIntervals>
   PcOutcome propagate();
   void set(int i, int j, Relation rel);
+  void mark_constrained(int i, int j, bool constrained);
+  void triangulate();
 
   Network& net_;
   ProofTracer* tracer_;
@@ -70,6 +91,14 @@ class PathConsistency {
   std::vector<std::uint8_t> queued_;                 // per edge i*n+j, i<j
   int lowest_bucket_ = 0;
   std::size_t queued_count_ = 0;
+  // Row i, bit k: R_ik is not universal. Triangles through (i,j) where both
+  // R_ik and R_jk are universal cannot narrow anything (U ∘ r = U), so
+  // processing (i,j) visits only the k set in row i or row j.
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> constrained_;
+  // Row i, bit k: (i, k) is in scope. Empty for the complete graph.
+  bool complete_ = true;
+  std::vector<std::uint64_t> scope_;
   PcStats stats_;
 };
 

@@ -23,6 +23,7 @@ class ProofWriter final : public ProofTracer {
   void begin_split(int i, int j) override;
   void branch(Relation piece) override;
   void end_split() override;
+  void restart() override;
 
   /// Writes the refutation recorded so far. Revisions of a branch refuted
   /// directly (no nested split) are trimmed to those its conflict depends on.
@@ -45,6 +46,8 @@ class ProofWriter final : public ProofTracer {
   const Network& input_;
   std::vector<Event> events_;
   std::vector<std::pair<int, int>> split_stack_;
+  std::size_t search_begin_ = 0;  // index of the first split event, once there is one
+  bool searching_ = false;
 };
 
 }  // namespace coba::temporal

@@ -31,11 +31,17 @@ struct SolveOptions {
   /// Split every remaining edge into basic relations instead of realising the
   /// ORD-Horn closure directly (slow; tests compare the two).
   bool realise_by_splitting_only = false;
+  /// Restart the search on a Luby schedule of backtracks (keeping what the
+  /// conflicts taught the variable order). Complete either way.
+  bool restarts = true;
 };
 
 struct SolveStats {
   std::uint64_t nodes = 0;         ///< split decisions (branches tried)
   std::uint64_t backtracks = 0;    ///< branches refuted
+  std::uint64_t restarts = 0;
+  std::uint64_t scope_edges = 0;   ///< edges of the chordal completion searched over
+  std::uint64_t widenings = 0;     ///< times the search fell back to the complete graph
   std::uint64_t split_edges = 0;   ///< edges not ORD-Horn after the first closure
   std::uint64_t realisation_attempts = 0;
   std::uint64_t basic_splits = 0;  ///< edges split into basics during realisation

@@ -35,8 +35,9 @@ struct StnResult {
 };
 
 /// The earliest schedule. Strict constraints are solved with an infinitesimal
-/// separation first, which is then made concrete: the largest gap up to
-/// `max_gap` that keeps every constraint satisfied.
+/// separation first, which is then made concrete: the largest power of two
+/// up to `max_gap` that keeps every constraint satisfied (a power of two keeps
+/// the times exact for integer bounds).
 [[nodiscard]] StnResult solve_stn(const Stn& stn, double max_gap = 1.0);
 
 }  // namespace coba::temporal

@@ -26,6 +26,9 @@ class ProofTracer {
   virtual void branch(Relation piece) = 0;
   /// Every branch of the innermost split was refuted.
   virtual void end_split() = 0;
+  /// The search restarts from the network as it was before its first split:
+  /// every split and branch since then is abandoned (not refuted).
+  virtual void restart() = 0;
 };
 
 }  // namespace coba::temporal
