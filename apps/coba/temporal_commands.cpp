@@ -89,6 +89,7 @@ int run_pc(const PcOptions& opt) {
       return kExitBadInput;
     }
   }
+  int refuted = 0;
   for (auto& [file, input] : nets) {
     const auto start = std::chrono::steady_clock::now();
     // The input is kept only when a proof must embed it.
@@ -105,6 +106,7 @@ int run_pc(const PcOptions& opt) {
     if (!outcome.consistent && writer) {
       writer->empty(outcome.empty_i, outcome.empty_j);
       writer->write_unsat(proof->stream());
+      ++refuted;
     }
     if (opt.json) {
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"closed\": {}, \"seconds\": {:.6f}, "
@@ -124,6 +126,11 @@ int run_pc(const PcOptions& opt) {
     }
   }
   std::string error;
+  if (proof && refuted == 0) {
+    // Path consistency proves nothing about a network it closes.
+    std::cerr << "coba: no network was refuted; no proof written to " << opt.proof << '\n';
+    return kExitOk;
+  }
   if (proof && !proof->commit(error)) {
     std::cerr << "coba: " << error << '\n';
     return kExitBadInput;

@@ -56,7 +56,6 @@ std::vector<std::array<std::int64_t, 4>> representatives(SortPair pair) {
 Algebra::Algebra() {
   derive_compositions();
   derive_converses();
-  derive_subclasses();
 }
 
 void Algebra::derive_compositions() {
@@ -83,19 +82,25 @@ void Algebra::derive_compositions() {
     st.a_hi_bits = na - st.a_lo_bits;
     st.b_lo_bits = std::min(nb, 7);
     st.b_hi_bits = nb - st.b_lo_bits;
+    // Each entry from a smaller one: out[a][b] = out[a minus its lowest bit][b] | row[lowest][b],
+    // where row[i][b] = ∪ basic(i, j) over j in b, itself built the same way.
     auto fill = [&](std::vector<std::uint16_t>& out, int a_bits, int a_base, int b_bits, int b_base) {
+      const unsigned b_size = 1U << b_bits;
+      std::vector<std::uint16_t> row(static_cast<std::size_t>(std::max(a_bits, 1)) * b_size, 0);
+      for (int i = 0; i < a_bits; ++i) {
+        for (unsigned bm = 1; bm < b_size; ++bm) {
+          const int j = std::countr_zero(bm);
+          row[static_cast<std::size_t>(i) * b_size + bm] = static_cast<std::uint16_t>(
+              row[static_cast<std::size_t>(i) * b_size + (bm & (bm - 1U))] |
+              table[static_cast<std::size_t>((a_base + i) * 13 + b_base + j)].bits);
+        }
+      }
       out.assign(static_cast<std::size_t>(1U << (a_bits + b_bits)), 0);
-      for (unsigned am = 0; am < (1U << a_bits); ++am) {
-        for (unsigned bm = 0; bm < (1U << b_bits); ++bm) {
-          Relation r{};
-          for (int i = 0; i < a_bits; ++i) {
-            if (((am >> i) & 1U) == 0) continue;
-            for (int j = 0; j < b_bits; ++j) {
-              if (((bm >> j) & 1U) == 0) continue;
-              r |= table[static_cast<std::size_t>((a_base + i) * 13 + b_base + j)];
-            }
-          }
-          out[(am << b_bits) | bm] = r.bits;
+      for (unsigned am = 1; am < (1U << a_bits); ++am) {
+        const int i = std::countr_zero(am);
+        for (unsigned bm = 0; bm < b_size; ++bm) {
+          out[(am << b_bits) | bm] = static_cast<std::uint16_t>(out[((am & (am - 1U)) << b_bits) | bm] |
+                                                               row[static_cast<std::size_t>(i) * b_size + bm]);
         }
       }
     };
@@ -151,7 +156,7 @@ void Algebra::derive_converses() {
   }
 }
 
-void Algebra::derive_subclasses() {
+void Algebra::derive_subclasses() const {
   for (int p = 0; p < 4; ++p) {
     const SortPair pair = pair_of(p);
     const int n = basic_count(pair);
@@ -320,7 +325,7 @@ void Algebra::derive_splits() const {
 }
 
 std::span<const Relation> Algebra::ord_horn_split(Relation rel, SortPair pair) const {
-  std::call_once(splits_once_, [this] { derive_splits(); });
+  search_tables();
   const auto& offsets = split_offset_[static_cast<std::size_t>(pair.index())];
   const auto& pieces = split_pieces_[static_cast<std::size_t>(pair.index())];
   return {pieces.data() + offsets[rel.bits], pieces.data() + offsets[rel.bits + 1U]};

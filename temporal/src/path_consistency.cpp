@@ -12,7 +12,7 @@ PathConsistency::PathConsistency(Network& net, ProofTracer* tracer, PcScope scop
       n_(net.size()),
       all_intervals_(net.all_intervals()),
       buckets_(14),
-      queued_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0),
+      queued_((static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_) + 63) / 64, 0),
       lowest_bucket_(14),
       words_((static_cast<std::size_t>(n_) + 63) / 64),
       constrained_(static_cast<std::size_t>(n_) * words_, 0) {
@@ -111,8 +111,8 @@ void PathConsistency::push(int i, int j) {
   // A queued edge whose relation shrank is pushed again into its new bucket;
   // the stale entry is skipped when popped (queued_ is cleared by then).
   const int size = net_.at(i, j).size();
-  if (queued_[key] == 0) {
-    queued_[key] = 1;
+  if (!is_queued(key)) {
+    queued_[key / 64] |= std::uint64_t{1} << (key % 64);
     ++queued_count_;
   }
   buckets_[static_cast<std::size_t>(size)].push_back(key);
@@ -125,11 +125,11 @@ bool PathConsistency::pop(int& i, int& j) {
     auto& bucket = buckets_[static_cast<std::size_t>(lowest_bucket_)];
     const std::uint32_t key = bucket.back();
     bucket.pop_back();
-    if (queued_[key] == 0) continue;
+    if (!is_queued(key)) continue;
     i = static_cast<int>(key / static_cast<std::uint32_t>(n_));
     j = static_cast<int>(key % static_cast<std::uint32_t>(n_));
     if (net_.at(i, j).size() != lowest_bucket_) continue;  // stale: a smaller entry exists
-    queued_[key] = 0;
+    queued_[key / 64] &= ~(std::uint64_t{1} << (key % 64));
     --queued_count_;
     return true;
   }
@@ -139,7 +139,7 @@ bool PathConsistency::pop(int& i, int& j) {
 
 void PathConsistency::clear_queue() {
   for (auto& bucket : buckets_) {
-    for (const std::uint32_t key : bucket) queued_[key] = 0;
+    for (const std::uint32_t key : bucket) queued_[key / 64] &= ~(std::uint64_t{1} << (key % 64));
     bucket.clear();
   }
   queued_count_ = 0;

@@ -1,6 +1,7 @@
 #include "coba/temporal/proof_writer.hpp"
 
 #include <ostream>
+#include <string>
 
 namespace coba::temporal {
 
@@ -68,7 +69,12 @@ std::vector<std::uint8_t> ProofWriter::kept_events() const {
 }
 
 void ProofWriter::write_header(std::ostream& out, const char* claim) const {
-  out << "qcn-proof 1\nname " << input_.name << "\nvars " << input_.size() << '\n';
+  // The name is the rest of its line: control characters would break it.
+  std::string name = input_.name;
+  for (char& ch : name) {
+    if (static_cast<unsigned char>(ch) < 0x20) ch = ' ';
+  }
+  out << "qcn-proof 1\nname " << name << "\nvars " << input_.size() << '\n';
   for (int i = 0; i < input_.size(); ++i) {
     if (input_.sorts[static_cast<std::size_t>(i)] == Sort::Point) out << "point " << i << '\n';
   }

@@ -60,12 +60,12 @@ class Algebra {
   /// Membership in the ORD-Horn class (Nebel & Bürckert): relations definable by
   /// a conjunction of ORD-Horn clauses over the endpoints.
   [[nodiscard]] bool is_ord_horn(Relation rel, SortPair pair) const {
-    return ord_horn_[static_cast<std::size_t>(pair.index())][rel.bits] != 0;
+    return search_tables().ord_horn_[static_cast<std::size_t>(pair.index())][rel.bits] != 0;
   }
   /// Membership in the pointisable class: relations equal to the conjunction
   /// of their projections onto endpoint pairs.
   [[nodiscard]] bool is_pointisable(Relation rel, SortPair pair) const {
-    return pointisable_[static_cast<std::size_t>(pair.index())][rel.bits] != 0;
+    return search_tables().pointisable_[static_cast<std::size_t>(pair.index())][rel.bits] != 0;
   }
   /// A small cover of `rel` by ORD-Horn relations (each a subset of rel),
   /// largest first. {rel} itself when rel is ORD-Horn; empty for ∅.
@@ -75,20 +75,20 @@ class Algebra {
   /// of its basic relations with every basic relation (a larger weight leaves
   /// more possibilities to the rest of a network).
   [[nodiscard]] int composition_weight(Relation rel, SortPair pair) const {
-    return weight_[static_cast<std::size_t>(pair.index())][rel.bits];
+    return search_tables().weight_[static_cast<std::size_t>(pair.index())][rel.bits];
   }
 
   /// Dimension of a basic relation: how many of y's endpoints are free given
   /// x's (2 for < o d ..., 1 for m s f ..., 0 for =). Higher is "more generic".
   [[nodiscard]] int dimension(SortPair pair, int basic) const {
-    return dimension_[static_cast<std::size_t>(pair.index())][static_cast<std::size_t>(basic)];
+    return search_tables().dimension_[static_cast<std::size_t>(pair.index())][static_cast<std::size_t>(basic)];
   }
 
   /// The projections of `rel` onto the four endpoint comparisons
   /// q = (x- vs y-, x- vs y+, x+ vs y-, x+ vs y+): bits 3q..3q+2 say which of
   /// <, =, > occur among its basic relations.
   [[nodiscard]] std::uint16_t endpoint_projection(Relation rel, SortPair pair) const {
-    return projection_[static_cast<std::size_t>(pair.index())][rel.bits];
+    return search_tables().projection_[static_cast<std::size_t>(pair.index())][rel.bits];
   }
 
   /// True when U ∘ r = U for every non-empty r of every sort triple: the
@@ -115,8 +115,18 @@ class Algebra {
 
   void derive_compositions();
   void derive_converses();
-  void derive_subclasses();
-  void derive_splits() const;  // on first use of ord_horn_split: only search needs it
+  // The tables only reasoning beyond path consistency needs (subclasses,
+  // projections, weights, splits) are derived on first use, so `coba temporal
+  // pc` does not pay for them.
+  void derive_subclasses() const;
+  void derive_splits() const;
+  const Algebra& search_tables() const {
+    std::call_once(search_once_, [this] {
+      derive_subclasses();
+      derive_splits();
+    });
+    return *this;
+  }
 
   std::array<std::vector<Relation>, 8> basic_composition_;  // [triple][a*13+b]
   std::array<SplitTable, 8> split_;
@@ -125,14 +135,14 @@ class Algebra {
   std::array<std::uint16_t, 64 * 128> allen_hl_{};
   std::array<std::uint16_t, 64 * 64> allen_hh_{};
   std::array<std::vector<Relation>, 4> converse_;           // [pair][bits]
-  std::array<std::vector<std::uint8_t>, 4> ord_horn_;       // [pair][bits]
-  std::array<std::vector<std::uint8_t>, 4> pointisable_;    // [pair][bits]
-  std::array<std::vector<std::uint16_t>, 4> projection_;    // [pair][bits]
-  std::array<std::vector<int>, 4> weight_;                  // [pair][bits]
-  mutable std::once_flag splits_once_;
+  mutable std::once_flag search_once_;
+  mutable std::array<std::vector<std::uint8_t>, 4> ord_horn_;     // [pair][bits]
+  mutable std::array<std::vector<std::uint8_t>, 4> pointisable_;  // [pair][bits]
+  mutable std::array<std::vector<std::uint16_t>, 4> projection_;  // [pair][bits]
+  mutable std::array<std::vector<int>, 4> weight_;                // [pair][bits]
   mutable std::array<std::vector<std::uint32_t>, 4> split_offset_;  // [pair][bits], size+1
   mutable std::array<std::vector<Relation>, 4> split_pieces_;
-  std::array<std::array<int, 13>, 4> dimension_{};
+  mutable std::array<std::array<int, 13>, 4> dimension_{};
   bool universal_absorbs_ = false;
 };
 

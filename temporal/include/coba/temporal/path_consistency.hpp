@@ -72,6 +72,7 @@ class PathConsistency {
     Relation old;
   };
   void push(int i, int j);
+  [[nodiscard]] bool is_queued(std::uint32_t key) const { return ((queued_[key / 64] >> (key % 64)) & 1U) != 0; }
   bool pop(int& i, int& j);
   void clear_queue();
   template <bool kAllIntervals>
@@ -88,7 +89,7 @@ class PathConsistency {
   bool trail_enabled_ = false;
   std::vector<TrailEntry> trail_;
   std::vector<std::vector<std::uint32_t>> buckets_;  // by relation size: edge i*n+j, i<j
-  std::vector<std::uint8_t> queued_;                 // per edge i*n+j, i<j
+  std::vector<std::uint64_t> queued_;                // bit per edge i*n+j, i<j
   int lowest_bucket_ = 0;
   std::size_t queued_count_ = 0;
   // Row i, bit k: R_ik is not universal. Triangles through (i,j) where both
