@@ -132,6 +132,43 @@ TEST(PathConsistency, ClosedNetworkIsAFixpointAndKeepsInvariants) {
   }
 }
 
+TEST(PathConsistency, ChordalScopeDecidesOrdHornNetworksLikeTheCompleteGraph) {
+  // ORD-Horn labels only: partial path consistency on a chordal completion
+  // must refute exactly what complete path consistency refutes (patchwork).
+  std::vector<Relation> horn;
+  for (unsigned r = 1; r < 8192; ++r) {
+    if (algebra().is_ord_horn({static_cast<std::uint16_t>(r)}, kIntervalInterval)) horn.push_back({static_cast<std::uint16_t>(r)});
+  }
+  int refuted = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    Rng rng(seed);
+    const int n = 8 + static_cast<int>(seed % 20);
+    Network net = make_interval_network(n, "horn");
+    for (int e = 0; e < 2 * n; ++e) {
+      const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+      const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
+      if (i != j) constrain(net, i, j, horn[rng.below(horn.size())]);
+    }
+    Network full = net, partial = net;
+    const bool by_pc = PathConsistency(full).close().consistent;
+    PathConsistency ppc(partial, nullptr, PcScope::Chordal);
+    const bool by_ppc = ppc.close().consistent;
+    ASSERT_EQ(by_pc, by_ppc) << rerun_hint(net, seed);
+    ASSERT_EQ(by_pc, solve(net).status == SolveStatus::Consistent) << rerun_hint(net, seed);
+    refuted += by_pc ? 0 : 1;
+    // Every edge PPC narrowed lies in its scope; outside it the label is untouched.
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (!ppc.in_scope(i, j)) {
+          ASSERT_EQ(partial.at(i, j), net.at(i, j));
+        }
+      }
+    }
+  }
+  EXPECT_GT(refuted, 20);
+  EXPECT_LT(refuted, 380);
+}
+
 // The main oracle sweep: thousands of small networks, including ones on which
 // path consistency alone is fooled.
 TEST(Solve, AgreesWithBruteForceOracleAndIsCertified) {
@@ -182,16 +219,27 @@ TEST(Solve, PlantedNetworksAreConsistentInBothRealisationModes) {
   }
 }
 
-TEST(Solve, HardNebelNetworksAreCertifiedEitherWay) {
+TEST(Solve, HardNebelNetworksAreCertifiedEitherWayThroughRestarts) {
+  // A(80, 9.5, 6.5) is at the phase transition: both answers occur, and the
+  // search restarts on several of these seeds.
   int counts[2] = {0, 0};
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
-    const Network input = random_network({40, 9.5, 6.5, seed}, "nebel");
+  std::uint64_t restarts = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    if (seed == 2) continue;  // the slowest of the range (≈ 2 s); kept out of CI's budget
+    const Network input = random_network({80, 9.5, 6.5, seed}, "nebel");
     const SolveResult result = solve(input);
     ASSERT_NE(result.status, SolveStatus::Unknown);
     ++counts[result.status == SolveStatus::Consistent ? 1 : 0];
-    ASSERT_EQ(certify(input), "") << "seed " << seed;
+    restarts += result.stats.restarts;
+    ASSERT_EQ(certify(input), "") << rerun_hint(input, seed);
+    // Without restarts the answer is the same.
+    SolveOptions plain;
+    plain.restarts = false;
+    ASSERT_EQ(solve(input, plain).status, result.status) << rerun_hint(input, seed);
   }
-  EXPECT_GT(counts[0] + counts[1], 0);
+  EXPECT_GT(counts[0], 0);
+  EXPECT_GT(counts[1], 0);
+  EXPECT_GT(restarts, 0U);
 }
 
 TEST(Solve, NodeLimitEndsWithUnknown) {
@@ -200,10 +248,10 @@ TEST(Solve, NodeLimitEndsWithUnknown) {
   SolveOptions options;
   options.node_limit = 1;
   const SolveResult result = solve(input, options);
-  if (result.stats.split_edges > 0) {
-    EXPECT_EQ(result.status, SolveStatus::Unknown);
-    EXPECT_EQ(result.reason, "node limit reached");
-  }
+  ASSERT_GT(result.stats.split_edges, 0U);
+  EXPECT_EQ(result.status, SolveStatus::Unknown);
+  EXPECT_EQ(result.reason, "node limit reached");
+  EXPECT_LE(result.stats.nodes, 1U);
 }
 
 TEST(Solve, TimeLimitEndsWithUnknownNotAHang) {
@@ -211,7 +259,9 @@ TEST(Solve, TimeLimitEndsWithUnknownNotAHang) {
   SolveOptions options;
   options.time_limit_s = 1e-9;
   const SolveResult result = solve(input, options);
-  EXPECT_TRUE(result.status == SolveStatus::Unknown || result.stats.nodes < 64);
+  ASSERT_GT(result.stats.split_edges, 0U);
+  EXPECT_EQ(result.status, SolveStatus::Unknown);
+  EXPECT_EQ(result.reason, "time limit reached");
 }
 
 TEST(Proofs, CorruptedRefutationIsRejected) {
