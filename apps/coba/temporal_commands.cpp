@@ -36,6 +36,8 @@ struct SolveCommandOptions {
   std::string proof;
   std::uint64_t node_limit = 0;
   double time_limit = 0.0;
+  bool no_local_search = false;
+  bool no_restarts = false;
 };
 
 struct GenOptions {
@@ -152,6 +154,8 @@ int run_solve(const SolveCommandOptions& opt) {
   SolveOptions options;
   options.node_limit = opt.node_limit;
   options.time_limit_s = opt.time_limit;
+  options.local_search = !opt.no_local_search;
+  options.restarts = !opt.no_restarts;
   for (auto& [file, input] : nets) {
     std::unique_ptr<ProofWriter> writer;
     if (proof) writer = std::make_unique<ProofWriter>(input);
@@ -166,9 +170,9 @@ int run_solve(const SolveCommandOptions& opt) {
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
                  "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
-                 "\"basic_splits\": {}, \"revisions\": {}{}}}\n",
+                 "\"basic_splits\": {}, \"local_search_moves\": {}, \"revisions\": {}{}}}\n",
                  json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
-                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.pc.revisions,
+                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.pc.revisions,
                  result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
     } else {
       const char* verdict = result.status == SolveStatus::Consistent ? "1"
@@ -254,6 +258,8 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
   sv->add_option("--node-limit", solve_opt->node_limit, "Stop with 'unknown' after this many search nodes (0: none)");
   sv->add_option("--time-limit", solve_opt->time_limit, "Stop with 'unknown' after this many seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
+  sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not try min-conflicts local search before and between restarts");
+  sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
   sv->callback([solve_opt, &exit_code] { exit_code = run_solve(*solve_opt); });
 
   auto gen_opt = std::make_shared<GenOptions>();

@@ -1,5 +1,7 @@
 #include "coba/temporal/solve.hpp"
 
+#include "coba/temporal/local_search.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -192,7 +194,7 @@ constexpr std::uint64_t kRestartUnit = 64;  // backtracks
 class Search {
  public:
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
-      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, PcScope::Chordal), alg_(algebra()) {}
+      : input_(input), net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, PcScope::Chordal), alg_(algebra()) {}
 
   SolveResult run();
 
@@ -209,12 +211,34 @@ class Search {
   };
 
   bool limit_reached(SolveResult& result);
+  // Runs the local search for up to `moves` moves and `seconds`; true when
+  // it found endpoints, which are then in `result`.
+  bool try_local_search(std::uint64_t moves, double seconds, SolveResult& result) {
+    const auto begin = std::chrono::steady_clock::now();
+    const bool found = local_->run(moves, seconds);
+    local_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    result.stats.local_search_moves = local_->moves();
+    if (!found) return false;
+    std::vector<Endpoints> endpoints = local_->solution();
+    if (!satisfies(guide_, endpoints)) return false;
+    result.status = SolveStatus::Consistent;
+    result.endpoints = std::move(endpoints);
+    return true;
+  }
   bool pick_ord_horn_split(Frame& frame);
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
   void basic_pieces(Frame& frame);
 
+  const Network& input_;
   Network net_;
+  Network guide_;  // the input's pairs with their closed labels, for local search
+  std::unique_ptr<LocalSearch> local_;
+  double local_seconds_ = 0.0;
+  // The local search's share of the time: it makes four moves per
+  // constrained pair first, then runs at each restart until it has had this
+  // fraction of the time.
+  static constexpr double kLocalShare = 0.25;
   SolveOptions options_;
   ProofTracer* tracer_;
   PathConsistency pc_;
@@ -381,6 +405,20 @@ SolveResult Search::run() {
   }
   result.stats.split_edges = candidates_.size();
   result.stats.scope_edges = pc_.scope_edges();
+  if (!candidates_.empty() && options_.local_search) {
+    // Min-conflicts over the input's pairs (with their closed labels; the
+    // closure's fill edges are implied and would only slow each move). It
+    // gets a budget now and more at every restart: cheap for networks with
+    // room to spare, and it can only ever find solutions.
+    guide_ = make_network(net_.sorts, net_.name);
+    for (int i = 0; i < input_.size(); ++i) {
+      for (int j = i + 1; j < input_.size(); ++j) {
+        if (input_.at(i, j) != Relation::universal(input_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
+      }
+    }
+    local_ = std::make_unique<LocalSearch>(guide_);
+    if (try_local_search(4 * local_->pairs(), 0.0, result)) return finish(SolveStatus::Consistent);
+  }
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
   pc_.set_trail(true);
@@ -432,6 +470,13 @@ SolveResult Search::run() {
         ++result.stats.restarts;
         backtracks_at_restart = result.stats.backtracks;
         budget = kRestartUnit * luby(++luby_index);
+        if (local_) {
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+          const double allowed = kLocalShare * elapsed - local_seconds_;
+          if (allowed > 0.0 && try_local_search(~std::uint64_t{0}, allowed, result)) {
+            return finish(SolveStatus::Consistent);
+          }
+        }
         break;
       }
     }

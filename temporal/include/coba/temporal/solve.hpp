@@ -34,6 +34,9 @@ struct SolveOptions {
   /// Restart the search on a Luby schedule of backtracks (keeping what the
   /// conflicts taught the variable order). Complete either way.
   bool restarts = true;
+  /// Try min-conflicts local search for a realisation before searching
+  /// (local_search.hpp); it can only find solutions, never refute.
+  bool local_search = true;
 };
 
 struct SolveStats {
@@ -42,6 +45,7 @@ struct SolveStats {
   std::uint64_t restarts = 0;
   std::uint64_t scope_edges = 0;   ///< edges of the chordal completion searched over
   std::uint64_t widenings = 0;     ///< times the search fell back to the complete graph
+  std::uint64_t local_search_moves = 0;
   std::uint64_t split_edges = 0;   ///< edges not ORD-Horn after the first closure
   std::uint64_t realisation_attempts = 0;
   std::uint64_t basic_splits = 0;  ///< edges split into basics during realisation

@@ -1,0 +1,235 @@
+#include "coba/temporal/local_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <chrono>
+#include <numeric>
+
+#include "coba/temporal/random.hpp"
+
+namespace coba::temporal {
+namespace {
+
+// Endpoints live on multiples of kSpacing after a renumbering, so that "just
+// before" and "just after" an existing endpoint (value ± 1) are free integers
+// for many moves; renumbering every kRenumberEvery moves keeps it so.
+constexpr std::int64_t kSpacing = std::int64_t{1} << 20;
+constexpr std::uint64_t kRenumberEvery = 256;
+
+}  // namespace
+
+class LocalSearch::Impl {
+ public:
+  Impl(const Network& net, std::uint64_t seed, double noise)
+      : net_(net), n_(net.size()), rng_(seed), noise_(noise), adj_(static_cast<std::size_t>(n_)) {
+    for (int i = 0; i < n_; ++i) {
+      for (int j = 0; j < n_; ++j) {
+        if (i != j && net.at(i, j) != Relation::universal(net.pair(i, j))) adj_[static_cast<std::size_t>(i)].push_back(j);
+      }
+    }
+    for (int i = 0; i < n_; ++i) {
+      for (const int j : adj_[static_cast<std::size_t>(i)]) {
+        if (i < j) edges_.emplace_back(i, j);
+      }
+    }
+    where_.assign(edges_.size(), kNone);
+    // Start from a random order of 2n endpoints.
+    ends_.resize(static_cast<std::size_t>(n_));
+    for (int v = 0; v < n_; ++v) {
+      const auto a = static_cast<std::int64_t>(rng_.below(static_cast<std::uint64_t>(4 * n_ + 4)));
+      const auto b = static_cast<std::int64_t>(rng_.below(static_cast<std::uint64_t>(4 * n_ + 4)));
+      ends_[static_cast<std::size_t>(v)] = point(v) ? Endpoints{a, a} : Endpoints{std::min(a, b), std::max(a, b) + 1};
+    }
+    renumber();
+    for (std::size_t e = 0; e < edges_.size(); ++e) refresh(e);
+  }
+
+  bool run(std::uint64_t budget, double seconds) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::uint64_t k = 0; k < budget && !violated_.empty(); ++k) {
+      const auto [i, j] = edges_[violated_[rng_.below(violated_.size())]];
+      move(rng_.chance(0.5) ? i : j);
+      if (++moves_ % kRenumberEvery == 0) {
+        renumber();
+        if (seconds > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= seconds) break;
+      }
+    }
+    return violated_.empty();
+  }
+
+  [[nodiscard]] std::vector<Endpoints> solution() {
+    renumber();
+    std::vector<Endpoints> out = ends_;
+    for (Endpoints& e : out) e = {e.lo / kSpacing, e.hi / kSpacing};
+    return out;
+  }
+
+  [[nodiscard]] std::uint64_t moves() const { return moves_; }
+  [[nodiscard]] std::size_t pairs() const { return edges_.size(); }
+
+ private:
+  static constexpr std::size_t kNone = ~std::size_t{0};
+
+  [[nodiscard]] bool point(int v) const { return net_.sorts[static_cast<std::size_t>(v)] == Sort::Point; }
+
+  [[nodiscard]] bool holds(int u, Endpoints eu, int v, Endpoints ev) const {
+    const int b = basic_between(net_.pair(u, v), eu, ev);
+    return b >= 0 && net_.at(u, v).has(b);
+  }
+
+  int conflicts(int v, Endpoints ev) const {
+    int c = 0;
+    for (const int u : adj_[static_cast<std::size_t>(v)]) c += holds(v, ev, u, ends_[static_cast<std::size_t>(u)]) ? 0 : 1;
+    return c;
+  }
+
+  // Keeps violated_ (an indexable set of edge ids) in step with edge e.
+  void refresh(std::size_t e) {
+    const auto [i, j] = edges_[e];
+    const bool bad = !holds(i, ends_[static_cast<std::size_t>(i)], j, ends_[static_cast<std::size_t>(j)]);
+    if (bad && where_[e] == kNone) {
+      where_[e] = violated_.size();
+      violated_.push_back(e);
+    } else if (!bad && where_[e] != kNone) {
+      const std::size_t last = violated_.back();
+      violated_[where_[e]] = last;
+      where_[last] = where_[e];
+      violated_.pop_back();
+      where_[e] = kNone;
+    }
+  }
+
+  // Re-places one endpoint of v (or the point v) where it breaks the fewest of
+  // its constraints. Only the order against the neighbours' endpoints
+  // matters, so the candidates are each neighbour endpoint and each gap
+  // between two (sorted); for one neighbour the relation is constant on each
+  // of the five zones its endpoints cut, so all candidates are scored in one
+  // sweep over a difference array.
+  void move(int v) {
+    const auto uv = static_cast<std::size_t>(v);
+    if (adj_[uv].empty()) return;
+    values_.clear();
+    for (const int u : adj_[uv]) {
+      values_.push_back(ends_[static_cast<std::size_t>(u)].lo);
+      values_.push_back(ends_[static_cast<std::size_t>(u)].hi);
+    }
+    std::sort(values_.begin(), values_.end());
+    values_.erase(std::unique(values_.begin(), values_.end()), values_.end());
+    candidates_.clear();
+    std::int64_t previous = std::numeric_limits<std::int64_t>::min();
+    for (const std::int64_t x : values_) {
+      if (x - 1 > previous) candidates_.push_back(x - 1);
+      candidates_.push_back(x);
+      previous = x;
+    }
+    candidates_.push_back(values_.back() + 1);
+    const std::size_t count = candidates_.size();
+    auto index_of = [&](std::int64_t x) {
+      return static_cast<std::size_t>(std::lower_bound(candidates_.begin(), candidates_.end(), x) - candidates_.begin());
+    };
+
+    const Endpoints now = ends_[uv];
+    const bool is_point = point(v);
+    Endpoints chosen = now;
+    int best = conflicts(v, now);
+    int ties = 1;
+    for (int side = 0; side < (is_point ? 1 : 2); ++side) {
+      // Valid candidates: a prefix (moving x- below x+) or a suffix (x+ above x-).
+      const std::size_t first = (is_point || side == 0) ? 0 : static_cast<std::size_t>(
+          std::upper_bound(candidates_.begin(), candidates_.end(), now.lo) - candidates_.begin());
+      const std::size_t last = (is_point || side == 1) ? count : index_of(now.hi);
+      if (first >= last) continue;
+      auto option = [&](std::int64_t c) {
+        return is_point ? Endpoints{c, c} : (side == 0 ? Endpoints{c, now.hi} : Endpoints{now.lo, c});
+      };
+      if (rng_.chance(noise_)) {
+        chosen = option(candidates_[first + rng_.below(last - first)]);
+        best = -1;  // a random-walk step: taken whatever it scores
+        break;
+      }
+      diff_.assign(count + 1, 0);
+      for (const int u : adj_[uv]) {
+        const Endpoints eu = ends_[static_cast<std::size_t>(u)];
+        const std::size_t a = index_of(eu.lo), b = index_of(eu.hi);
+        // Zones: before u-, at u-, between, at u+, after u+ (three for a point u).
+        const std::array<std::pair<std::size_t, std::size_t>, 5> zones =
+            a == b ? std::array<std::pair<std::size_t, std::size_t>, 5>{{{0, a}, {a, a + 1}, {a + 1, count}, {0, 0}, {0, 0}}}
+                   : std::array<std::pair<std::size_t, std::size_t>, 5>{
+                         {{0, a}, {a, a + 1}, {a + 1, b}, {b, b + 1}, {b + 1, count}}};
+        for (const auto& [zone_from, zone_to] : zones) {
+          const std::size_t from = std::max(zone_from, first), to = std::min(zone_to, last);
+          if (from >= to) continue;
+          // Representative: the end of the zone nearest the fixed endpoint, so
+          // that it is valid whenever any candidate of the zone is.
+          const std::int64_t c = side == 1 && !is_point ? candidates_[to - 1] : candidates_[from];
+          if (!holds(v, option(c), u, eu)) {
+            ++diff_[from];
+            --diff_[to];
+          }
+        }
+      }
+      int running = 0;
+      for (std::size_t k = 0; k < last; ++k) {
+        running += diff_[k];
+        if (k < first) continue;
+        if (running < best) {
+          best = running;
+          chosen = option(candidates_[k]);
+          ties = 1;
+        } else if (running == best && rng_.below(static_cast<std::uint64_t>(++ties)) == 0) {
+          chosen = option(candidates_[k]);
+        }
+      }
+    }
+    if (chosen.lo == now.lo && chosen.hi == now.hi) return;
+    ends_[uv] = chosen;
+    max_value_ = std::max(max_value_, chosen.hi);
+    for (const int u : adj_[uv]) refresh(edge_index(v, u));
+  }
+
+  std::size_t edge_index(int a, int b) {
+    if (a > b) std::swap(a, b);
+    const auto it = std::lower_bound(edges_.begin(), edges_.end(), std::make_pair(a, b));
+    return static_cast<std::size_t>(it - edges_.begin());
+  }
+
+  // Values back onto multiples of kSpacing, order (and ties) kept.
+  void renumber() {
+    values_.clear();
+    for (const Endpoints& e : ends_) {
+      values_.push_back(e.lo);
+      values_.push_back(e.hi);
+    }
+    std::sort(values_.begin(), values_.end());
+    values_.erase(std::unique(values_.begin(), values_.end()), values_.end());
+    auto rank = [&](std::int64_t x) {
+      return kSpacing * static_cast<std::int64_t>(std::lower_bound(values_.begin(), values_.end(), x) - values_.begin());
+    };
+    for (Endpoints& e : ends_) e = {rank(e.lo), rank(e.hi)};
+    max_value_ = kSpacing * static_cast<std::int64_t>(values_.size());
+  }
+
+  const Network& net_;
+  int n_;
+  Rng rng_;
+  double noise_;
+  std::uint64_t moves_ = 0;
+  std::vector<std::vector<int>> adj_;
+  std::vector<std::pair<int, int>> edges_;  // sorted, i < j
+  std::vector<std::size_t> violated_, where_;
+  std::vector<Endpoints> ends_;
+  std::vector<std::int64_t> candidates_, values_;
+  std::vector<int> diff_;
+  std::int64_t max_value_ = 0;
+};
+
+LocalSearch::LocalSearch(const Network& net, std::uint64_t seed, double noise)
+    : impl_(std::make_unique<Impl>(net, seed, noise)) {}
+LocalSearch::~LocalSearch() = default;
+bool LocalSearch::run(std::uint64_t moves, double seconds) { return impl_->run(moves, seconds); }
+std::vector<Endpoints> LocalSearch::solution() const { return impl_->solution(); }
+std::uint64_t LocalSearch::moves() const { return impl_->moves(); }
+std::size_t LocalSearch::pairs() const { return impl_->pairs(); }
+
+}  // namespace coba::temporal
