@@ -80,17 +80,20 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Opens the --proof file (if one was asked for); false after reporting failure.
+bool open_proof(const std::string& path, std::unique_ptr<AtomicFile>& proof) {
+  if (path.empty()) return true;
+  proof = std::make_unique<AtomicFile>(path);
+  if (proof->is_open()) return true;
+  std::cerr << "coba: cannot write " << path << '\n';
+  return false;
+}
+
 int run_pc(const PcOptions& opt) {
   std::vector<std::pair<std::string, Network>> nets;
   if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
-  if (!opt.proof.empty()) {
-    proof = std::make_unique<AtomicFile>(opt.proof);
-    if (!proof->is_open()) {
-      std::cerr << "coba: cannot write " << opt.proof << '\n';
-      return kExitBadInput;
-    }
-  }
+  if (!open_proof(opt.proof, proof)) return kExitBadInput;
   int refuted = 0;
   for (auto& [file, input] : nets) {
     const auto start = std::chrono::steady_clock::now();
@@ -144,13 +147,7 @@ int run_solve(const SolveCommandOptions& opt) {
   std::vector<std::pair<std::string, Network>> nets;
   if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
-  if (!opt.proof.empty()) {
-    proof = std::make_unique<AtomicFile>(opt.proof);
-    if (!proof->is_open()) {
-      std::cerr << "coba: cannot write " << opt.proof << '\n';
-      return kExitBadInput;
-    }
-  }
+  if (!open_proof(opt.proof, proof)) return kExitBadInput;
   SolveOptions options;
   options.node_limit = opt.node_limit;
   options.time_limit_s = opt.time_limit;
