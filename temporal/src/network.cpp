@@ -12,14 +12,16 @@ Network make_network(std::vector<Sort> sorts, std::string name) {
   Network net;
   net.name = std::move(name);
   net.sorts = std::move(sorts);
-  const int n = net.size();
-  net.relations.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      net.relations[static_cast<std::size_t>(i * n + j)] =
-          i == j ? Algebra::identity(net.sorts[static_cast<std::size_t>(i)])
-                 : Relation::universal(net.pair(i, j));
+  const auto n = net.sorts.size();
+  net.relations.assign(n * n, allen::kUniversal);
+  const bool all_intervals = net.all_intervals();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!all_intervals) {
+      for (std::size_t j = 0; j < n; ++j) {
+        net.relations[i * n + j] = Relation::universal(net.pair(static_cast<int>(i), static_cast<int>(j)));
+      }
     }
+    net.relations[i * n + i] = Algebra::identity(net.sorts[i]);
   }
   return net;
 }

@@ -20,8 +20,9 @@ PathConsistency::PathConsistency(Network& net, ProofTracer* tracer, PcScope scop
   // non-empty r, a property of the derived tables (checked by the tests).
   if (!alg_.universal_absorbs()) throw std::logic_error("path consistency: U ∘ r != U in the derived algebra");
   for (int i = 0; i < n_; ++i) {
+    const Relation* row = net_.relations.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(n_);
     for (int j = i + 1; j < n_; ++j) {
-      if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) mark_constrained(i, j, true);
+      if (row[j] != universal_of(i, j)) mark_constrained(i, j, true);
     }
   }
   if (scope == PcScope::Chordal) triangulate();
@@ -242,10 +243,14 @@ PcOutcome PathConsistency::propagate() {
 
 PcOutcome PathConsistency::close() {
   for (int i = 0; i < n_; ++i) {
-    for (int j = i + 1; j < n_; ++j) {
-      const Relation r = net_.at(i, j);
-      if (r.empty()) return {false, i, j};
-      if (r != Relation::universal(net_.pair(i, j))) push(i, j);
+    for (std::size_t w = 0; w < words_; ++w) {
+      // Only constrained pairs can be empty or narrow anything.
+      for (std::uint64_t word = constrained_[static_cast<std::size_t>(i) * words_ + w]; word != 0; word &= word - 1) {
+        const int j = static_cast<int>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+        if (j <= i) continue;
+        if (net_.at(i, j).empty()) return {false, i, j};
+        push(i, j);
+      }
     }
   }
   return all_intervals_ ? propagate<true>() : propagate<false>();

@@ -79,6 +79,9 @@ class PathConsistency {
   PcOutcome propagate();
   void set(int i, int j, Relation rel);
   void mark_constrained(int i, int j, bool constrained);
+  [[nodiscard]] Relation universal_of(int i, int j) const {
+    return all_intervals_ ? allen::kUniversal : Relation::universal(net_.pair(i, j));
+  }
   void triangulate();
 
   Network& net_;
