@@ -38,6 +38,7 @@ struct SolveCommandOptions {
   double time_limit = 0.0;
   bool no_local_search = false;
   bool no_restarts = false;
+  std::string scope = "chordal";
 };
 
 struct GenOptions {
@@ -153,6 +154,7 @@ int run_solve(const SolveCommandOptions& opt) {
   options.time_limit_s = opt.time_limit;
   options.local_search = !opt.no_local_search;
   options.restarts = !opt.no_restarts;
+  options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
   for (auto& [file, input] : nets) {
     std::unique_ptr<ProofWriter> writer;
     if (proof) writer = std::make_unique<ProofWriter>(input);
@@ -257,6 +259,9 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not try min-conflicts local search before and between restarts");
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
+  sv->add_option("--scope", solve_opt->scope, "Triangles revised in search: chordal (partial path consistency) or complete")
+      ->check(CLI::IsMember({"chordal", "complete"}))
+      ->capture_default_str();
   sv->callback([solve_opt, &exit_code] { exit_code = run_solve(*solve_opt); });
 
   auto gen_opt = std::make_shared<GenOptions>();

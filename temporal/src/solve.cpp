@@ -194,7 +194,7 @@ constexpr std::uint64_t kRestartUnit = 64;  // backtracks
 class Search {
  public:
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
-      : input_(input), net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, PcScope::Chordal), alg_(algebra()) {}
+      : input_(input), net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, options.scope), alg_(algebra()) {}
 
   SolveResult run();
 

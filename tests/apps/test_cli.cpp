@@ -59,6 +59,8 @@ TEST(Cli, SolvePrintsGqrLines) {
   const CommandRun r = run("temporal solve " + file);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output, "#cyc: 0\n#ok: 1\n");
+  EXPECT_EQ(run("temporal solve --scope complete --no-restarts --no-local-search " + file).output, "#cyc: 0\n#ok: 1\n");
+  EXPECT_EQ(run("temporal solve --scope nonsense " + file).code, 2);
   const CommandRun pc = run("temporal pc " + file);
   EXPECT_EQ(pc.output, "#cyc: 0\n#ok: 1\n");
   const CommandRun js = run("temporal solve --json " + file);

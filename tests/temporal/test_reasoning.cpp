@@ -236,6 +236,11 @@ TEST(Solve, HardNebelNetworksAreCertifiedEitherWayThroughRestarts) {
     SolveOptions plain;
     plain.restarts = false;
     ASSERT_EQ(solve(input, plain).status, result.status) << rerun_hint(input, seed);
+    // Nor over the complete graph, whose proof checks too.
+    SolveOptions complete;
+    complete.scope = PcScope::Complete;
+    ASSERT_EQ(solve(input, complete).status, result.status) << rerun_hint(input, seed);
+    ASSERT_EQ(certify(input, complete), "") << rerun_hint(input, seed);
   }
   EXPECT_GT(counts[0], 0);
   EXPECT_GT(counts[1], 0);

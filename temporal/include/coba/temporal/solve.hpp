@@ -37,6 +37,10 @@ struct SolveOptions {
   /// Try min-conflicts local search for a realisation before searching
   /// (local_search.hpp); it can only find solutions, never refute.
   bool local_search = true;
+  /// Triangles revised during search: Chordal (partial path consistency on a
+  /// chordal completion; cheap nodes) or Complete (classic PC; stronger
+  /// pruning, dearer nodes).
+  PcScope scope = PcScope::Chordal;
 };
 
 struct SolveStats {
