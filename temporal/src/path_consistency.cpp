@@ -204,36 +204,28 @@ PcOutcome PathConsistency::propagate() {
         const int k = static_cast<int>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
         if (k == i || k == j) continue;
         const Sort sk = kAllIntervals ? Sort::Interval : net_.sorts[static_cast<std::size_t>(k)];
+        // R_ak ← R_ak ∩ (R_ab ∘ R_bk): true when it emptied R_ak.
+        auto narrow = [&](int a, int b, Relation r_ab, Relation r_bk, Relation& r_ak, Sort sa, Sort sb) {
+          if (r_bk == Relation::universal({sb, sk})) return false;
+          const Relation via = kAllIntervals ? alg_.compose_allen(r_ab, r_bk) : alg_.compose(r_ab, r_bk, {sa, sb, sk});
+          const Relation narrowed = r_ak & via;
+          if (narrowed == r_ak) return false;
+          set(a, k, narrowed);
+          if (tracer_ != nullptr) tracer_->revise(a, k, b, narrowed);
+          r_ak = narrowed;
+          if (narrowed.empty()) return true;
+          push(a, k);
+          return false;
+        };
         Relation rik = row_i[k];
-        const Relation rjk = row_j[k];
-        // R_ik ← R_ik ∩ (R_ij ∘ R_jk)
-        if (rjk != Relation::universal({sj, sk})) {
-          const Relation via = kAllIntervals ? alg_.compose_allen(rij, rjk) : alg_.compose(rij, rjk, {si, sj, sk});
-          const Relation narrowed = rik & via;
-          if (narrowed != rik) {
-            set(i, k, narrowed);
-            if (tracer_ != nullptr) tracer_->revise(i, k, j, narrowed);
-            if (narrowed.empty()) {
-              clear_queue();
-              return {false, i, k, j};
-            }
-            push(i, k);
-            rik = narrowed;
-          }
+        Relation rjk = row_j[k];
+        if (narrow(i, j, rij, rjk, rik, si, sj)) {
+          clear_queue();
+          return {false, i, k, j};
         }
-        // R_jk ← R_jk ∩ (R_ji ∘ R_ik)
-        if (rik != Relation::universal({si, sk})) {
-          const Relation via = kAllIntervals ? alg_.compose_allen(rji, rik) : alg_.compose(rji, rik, {sj, si, sk});
-          const Relation narrowed = rjk & via;
-          if (narrowed != rjk) {
-            set(j, k, narrowed);
-            if (tracer_ != nullptr) tracer_->revise(j, k, i, narrowed);
-            if (narrowed.empty()) {
-              clear_queue();
-              return {false, j, k, i};
-            }
-            push(j, k);
-          }
+        if (narrow(j, i, rji, rik, rjk, sj, si)) {
+          clear_queue();
+          return {false, j, k, i};
         }
       }
     }
