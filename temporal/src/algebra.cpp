@@ -331,6 +331,17 @@ std::span<const Relation> Algebra::ord_horn_split(Relation rel, SortPair pair) c
   return {pieces.data() + offsets[rel.bits], pieces.data() + offsets[rel.bits + 1U]};
 }
 
+std::vector<Relation> Algebra::basics_most_generic_first(Relation rel, SortPair pair) const {
+  std::vector<Relation> out;
+  for (int b = 0; b < basic_count(pair); ++b) {
+    if (rel.has(b)) out.push_back(Relation::basic(b));
+  }
+  std::stable_sort(out.begin(), out.end(), [&](Relation x, Relation y) {
+    return dimension(pair, x.first()) > dimension(pair, y.first());
+  });
+  return out;
+}
+
 const Algebra& algebra() {
   static const Algebra instance;
   return instance;

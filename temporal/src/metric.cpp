@@ -77,15 +77,13 @@ MetricResult solve_metric(const MetricNetwork& input, const SolveOptions& option
     std::size_t mark;
   };
   std::vector<Frame> frames;
-  bool failure_recorded = false;
   for (;;) {
     // At a qualitatively consistent node: check the STN of what is decided.
     ++result.stats.stn_checks;
     const Stn stn = compile_stn(net, input.bounds);
-    StnResult timed = solve_stn(stn);
-    bool descend = timed.consistent;
-    if (!timed.consistent && !failure_recorded) {
-      failure_recorded = true;
+    const StnResult timed = solve_stn(stn);
+    // A failure before any decision is explained by its negative cycle.
+    if (!timed.consistent && result.stats.nodes == 0) {
       for (const std::size_t k : timed.negative_cycle) {
         const bool implicit = k >= stn.constraints.size();
         const DifferenceConstraint c =
@@ -95,7 +93,7 @@ MetricResult solve_metric(const MetricNetwork& input, const SolveOptions& option
                                std::to_string(c.bound));
       }
     }
-    if (descend) {
+    if (timed.consistent) {
       // Next undecided constrained pair: the smallest label.
       int best = -1;
       for (std::size_t k = 0; k < constrained.size(); ++k) {
@@ -112,20 +110,10 @@ MetricResult solve_metric(const MetricNetwork& input, const SolveOptions& option
           result.start.push_back(timed.times[static_cast<std::size_t>(start_node(v))]);
           result.end.push_back(timed.times[static_cast<std::size_t>(end_node(v))]);
         }
-        result.cycle.clear();
         return result;
       }
-      Frame f{constrained[static_cast<std::size_t>(best)].first, constrained[static_cast<std::size_t>(best)].second, {}, 0,
-              pc.mark()};
-      const Relation r = net.at(f.i, f.j);
-      const SortPair pair = net.pair(f.i, f.j);
-      for (int b = 0; b < basic_count(pair); ++b) {
-        if (r.has(b)) f.pieces.push_back(Relation::basic(b));
-      }
-      std::stable_sort(f.pieces.begin(), f.pieces.end(), [&](Relation x, Relation y) {
-        return alg.dimension(pair, x.first()) > alg.dimension(pair, y.first());
-      });
-      frames.push_back(std::move(f));
+      const auto [i, j] = constrained[static_cast<std::size_t>(best)];
+      frames.push_back({i, j, alg.basics_most_generic_first(net.at(i, j), net.pair(i, j)), 0, pc.mark()});
     }
     // Next branch, backtracking through exhausted frames.
     bool advanced = false;
@@ -152,11 +140,10 @@ MetricResult solve_metric(const MetricNetwork& input, const SolveOptions& option
     }
     if (!advanced) {
       result.status = SolveStatus::Inconsistent;
-      result.explanation = frames.empty() && result.stats.nodes == 0
+      result.explanation = result.stats.nodes == 0
                                ? "the durations and windows cannot be met (negative cycle below)"
                                : "no scenario of the relations meets the durations and windows (" +
                                      std::to_string(result.stats.nodes) + " scenarios tried)";
-      if (result.stats.nodes != 0) result.cycle.clear();
       return result;
     }
   }

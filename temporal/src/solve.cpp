@@ -228,7 +228,6 @@ class Search {
   bool pick_ord_horn_split(Frame& frame);
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
-  void basic_pieces(Frame& frame);
 
   const Network& input_;
   Network net_;
@@ -309,18 +308,6 @@ bool Search::pick_ord_horn_split(Frame& frame) {
   return true;
 }
 
-void Search::basic_pieces(Frame& frame) {
-  const Relation r = net_.at(frame.i, frame.j);
-  const SortPair pair = net_.pair(frame.i, frame.j);
-  frame.pieces.clear();
-  for (int b = 0; b < basic_count(pair); ++b) {
-    if (r.has(b)) frame.pieces.push_back(Relation::basic(b));
-  }
-  std::stable_sort(frame.pieces.begin(), frame.pieces.end(), [&](Relation a, Relation b) {
-    return alg_.dimension(pair, a.first()) > alg_.dimension(pair, b.first());
-  });
-}
-
 // Phase 2: realise; if some edges are left unsatisfied, split the next one of
 // them into basic relations. Realised: `result` holds the endpoints.
 Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
@@ -338,7 +325,7 @@ Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
       frame.j = j;
       frame.batch = batch;
       frame.batch_next = next;
-      basic_pieces(frame);
+      frame.pieces = alg_.basics_most_generic_first(net_.at(i, j), net_.pair(i, j));
       ++result.stats.basic_splits;
       return Pick::Split;
     }

@@ -91,6 +91,10 @@ class Algebra {
     return search_tables().projection_[static_cast<std::size_t>(pair.index())][rel.bits];
   }
 
+  /// The basic relations of `rel`, most generic (highest dimension) first:
+  /// the order in which searches over scenarios try them.
+  [[nodiscard]] std::vector<Relation> basics_most_generic_first(Relation rel, SortPair pair) const;
+
   /// True when U ∘ r = U for every non-empty r of every sort triple: the
   /// property that lets path consistency skip universal edges.
   [[nodiscard]] bool universal_absorbs() const { return universal_absorbs_; }
