@@ -36,7 +36,13 @@ endif()
 
 # Modules, bottom up; a module links only modules listed before it.
 add_subdirectory(temporal)
+add_subdirectory(model)
 add_subdirectory(proofs)
+foreach(module verify solver)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
 add_subdirectory(apps)
 
 if(COBA_BUILD_TESTS)

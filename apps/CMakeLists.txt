@@ -3,8 +3,14 @@ find_package(CLI11 2.1 CONFIG REQUIRED)
 configure_file(coba/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/coba/version.hpp @ONLY)
 
 add_executable(coba
-  coba/main.cpp coba/atomic_file.cpp coba/temporal_commands.cpp coba/proof_commands.cpp)
+  coba/main.cpp coba/atomic_file.cpp coba/temporal_commands.cpp coba/proof_commands.cpp
+  coba/check_commands.cpp coba/verify_commands.cpp coba/repair_commands.cpp)
 target_include_directories(coba PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(coba PRIVATE coba::temporal coba::proofs CLI11::CLI11 fmt::fmt)
+target_link_libraries(coba PRIVATE coba::temporal coba::model coba::proofs CLI11::CLI11 fmt::fmt)
+foreach(module verify solver)
+  if(TARGET coba_${module})
+    target_link_libraries(coba PRIVATE coba::${module})
+  endif()
+endforeach()
 coba_warnings(coba)
 install(TARGETS coba RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,10 +10,18 @@ namespace coba::apps {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNegative = 1;  ///< a check failed (an invalid proof, ...)
 inline constexpr int kExitBadInput = 2;  ///< unreadable or malformed input, bad usage
+inline constexpr int kExitUnknown = 3;   ///< undecided within the given limits
+inline constexpr int kExitInternal = 4;  ///< a bug in coba (an exception escaped)
 
 /// Registers `coba temporal ...`; the chosen command stores its exit code.
 void add_temporal_commands(CLI::App& app, int& exit_code);
 /// Registers `coba proof ...`.
 void add_proof_commands(CLI::App& app, int& exit_code);
+/// Registers `coba check` (validate + static check of the task tree).
+void add_check_commands(CLI::App& app, int& exit_code);
+/// Registers `coba verify` and `coba gantt`.
+void add_verify_commands(CLI::App& app, int& exit_code);
+/// Registers `coba repair`.
+void add_repair_commands(CLI::App& app, int& exit_code);
 
 }  // namespace coba::apps

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   int exit_code = coba::apps::kExitOk;
   coba::apps::add_temporal_commands(app, exit_code);
   coba::apps::add_proof_commands(app, exit_code);
+  coba::apps::add_check_commands(app, exit_code);
+  coba::apps::add_verify_commands(app, exit_code);
+  coba::apps::add_repair_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,7 +22,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : coba::apps::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "coba: internal error: " << e.what() << '\n';
-    return 3;
+    return coba::apps::kExitInternal;
   }
   return exit_code;
 }

@@ -1,0 +1,36 @@
+// The cost model: bids and reserves from robots and tasks, for instances that
+// give no bid table (docs/cost-model.md).
+//
+// Direct bid of robot r on leaf L (eq. 1, auctioneer's decomposition):
+//   travel  = |pos_r − loc_L| / speed_r
+//   execute = duration_L · work_factor(type_r)
+//   cost = travel + execute, duration = execute, earliest start = travel.
+// Only robots of a capable type in the auction's sub-network bid directly
+// (the others cannot hear the announcement); the auctioneer keeps its work as
+// reserve instead of bidding.
+// Indirect bid of r on L (eq. 2), made only when r cannot bid directly:
+//   min over acquaintances s (a_rs > 0, s capable) of (c_s(L) + c_r(s)) / a_rs²
+// with c_r(s) = relay_cost_factor · |pos_r − pos_s| / speed_r, duration that of
+// s, earliest start = c_r(s)'s travel time + s's travel time to L.
+// Inner-node bids (option): r executes a solution subtree of N alone, its
+// leaves one after another in tree order, travelling between them; offered
+// only when that serial order meets every sibling constraint inside N, and
+// priced at the cheapest such subtree (eq. 1's c^val; the model has no
+// alternative decompositions, so c^dec = ∞).
+#pragma once
+
+#include <vector>
+
+#include "coba/model/instance.hpp"
+
+namespace coba::model {
+
+/// Bids the cost model makes for `instance` (its robots, tree, acquaintances).
+/// Requires the instance, bids aside, to validate.
+[[nodiscard]] std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& options);
+
+/// The auctioneer's reserves: a leaf its type can execute, priced as its own
+/// direct bid would be.
+[[nodiscard]] std::vector<Reserve> model_reserves(const Instance& instance);
+
+}  // namespace coba::model

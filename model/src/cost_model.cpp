@@ -1,0 +1,217 @@
+#include "coba/model/cost_model.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "coba/model/indexed.hpp"
+
+namespace coba::model {
+namespace {
+
+/// Solution subtrees enumerated per inner node before the model gives up
+/// offering an inner bid on it (the count grows with the product of OR fan-outs).
+constexpr std::size_t kMaxSubtrees = 256;
+
+struct LeafCost {
+  double travel = 0.0;   // time to reach the leaf
+  double execute = 0.0;  // time to execute it
+};
+
+LeafCost leaf_cost(const Instance& inst, const IndexedInstance& ix, int robot, int leaf) {
+  const Robot& r = inst.robots[static_cast<std::size_t>(robot)];
+  const TaskNode& n = inst.tree.nodes[static_cast<std::size_t>(leaf)];
+  const RobotType& t = inst.types[static_cast<std::size_t>(ix.robot_type[static_cast<std::size_t>(robot)])];
+  return {distance(r.position, n.location) / r.speed, n.duration * t.work_factor};
+}
+
+/// The leaves (in tree order) of every solution subtree of `node`, up to a cap.
+void solution_subtrees(const IndexedInstance& ix, int node, std::vector<std::vector<int>>& out) {
+  const IndexedNode& n = ix.nodes[static_cast<std::size_t>(node)];
+  if (n.kind == NodeKind::Leaf) {
+    out.push_back({node});
+    return;
+  }
+  if (n.kind == NodeKind::Or) {
+    for (const int c : n.children) {
+      std::vector<std::vector<int>> sub;
+      solution_subtrees(ix, c, sub);
+      for (auto& s : sub) {
+        if (out.size() >= kMaxSubtrees) return;
+        out.push_back(std::move(s));
+      }
+    }
+    return;
+  }
+  std::vector<std::vector<int>> partial{{}};
+  for (const int c : n.children) {
+    std::vector<std::vector<int>> sub;
+    solution_subtrees(ix, c, sub);
+    std::vector<std::vector<int>> next;
+    for (const auto& p : partial) {
+      for (const auto& s : sub) {
+        if (next.size() >= kMaxSubtrees) break;
+        std::vector<int> joined = p;
+        joined.insert(joined.end(), s.begin(), s.end());
+        next.push_back(std::move(joined));
+      }
+    }
+    partial = std::move(next);
+  }
+  for (auto& p : partial) {
+    if (out.size() >= kMaxSubtrees) return;
+    out.push_back(std::move(p));
+  }
+}
+
+/// Allen relation between [a0, a1] and [b0, b1] (a0 < a1, b0 < b1), exact.
+int allen_between(double a0, double a1, double b0, double b1) {
+  using namespace temporal::allen;
+  if (a1 < b0) return kBefore;
+  if (b1 < a0) return kAfter;
+  if (a1 == b0) return kMeets;
+  if (b1 == a0) return kMetBy;
+  if (a0 == b0 && a1 == b1) return kEquals;
+  if (a0 == b0) return a1 < b1 ? kStarts : kStartedBy;
+  if (a1 == b1) return a0 > b0 ? kFinishes : kFinishedBy;
+  if (a0 > b0 && a1 < b1) return kDuring;
+  if (a0 < b0 && a1 > b1) return kContains;
+  return a0 < b0 ? kOverlaps : kOverlappedBy;
+}
+
+/// The serial execution of `leaves` by `robot`: cost, duration, earliest start;
+/// nullopt when it breaks a sibling constraint inside `top` or the subtree has
+/// interval-point constraints (the model does not place milestones).
+struct Serial {
+  double cost = 0.0, duration = 0.0, earliest_start = 0.0;
+};
+
+std::optional<Serial> serial_plan(const Instance& inst, const IndexedInstance& ix, int robot, int top,
+                                  const std::vector<int>& leaves) {
+  const Robot& r = inst.robots[static_cast<std::size_t>(robot)];
+  std::vector<double> start(ix.nodes.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> end(ix.nodes.size(), std::numeric_limits<double>::quiet_NaN());
+  Point2 at = r.position;
+  double t = 0.0;
+  double first_travel = 0.0;
+  for (std::size_t k = 0; k < leaves.size(); ++k) {
+    const int leaf = leaves[k];
+    if (!capable(ix, robot, leaf)) return std::nullopt;
+    const TaskNode& n = inst.tree.nodes[static_cast<std::size_t>(leaf)];
+    const double travel = distance(at, n.location) / r.speed;
+    if (k == 0) first_travel = travel;
+    t += travel;
+    const LeafCost lc = leaf_cost(inst, ix, robot, leaf);
+    start[static_cast<std::size_t>(leaf)] = t;
+    t += lc.execute;
+    end[static_cast<std::size_t>(leaf)] = t;
+    at = n.location;
+  }
+  // Hull intervals of the inner nodes of the subtree, bottom up.
+  std::vector<int> order;
+  std::vector<int> stack{top};
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    order.push_back(v);
+    for (const int c : ix.nodes[static_cast<std::size_t>(v)].children) stack.push_back(c);
+  }
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const IndexedNode& n = ix.nodes[static_cast<std::size_t>(*it)];
+    if (n.kind == NodeKind::Leaf) continue;
+    for (const int c : n.children) {
+      const auto cs = start[static_cast<std::size_t>(c)];
+      if (std::isnan(cs)) continue;
+      auto& s = start[static_cast<std::size_t>(*it)];
+      auto& e = end[static_cast<std::size_t>(*it)];
+      s = std::isnan(s) ? cs : std::min(s, cs);
+      e = std::isnan(e) ? end[static_cast<std::size_t>(c)] : std::max(e, end[static_cast<std::size_t>(c)]);
+    }
+    if (std::isnan(start[static_cast<std::size_t>(*it)])) continue;
+    if (!n.point_constraints.empty()) return std::nullopt;
+    for (const IndexedConstraint& c : n.interval_constraints) {
+      const auto a = static_cast<std::size_t>(c.first), b = static_cast<std::size_t>(c.second);
+      if (std::isnan(start[a]) || std::isnan(start[b])) continue;
+      if (!c.relation.has(allen_between(start[a], end[a], start[b], end[b]))) return std::nullopt;
+    }
+  }
+  return Serial{t, t - first_travel, first_travel};
+}
+
+}  // namespace
+
+std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& options) {
+  Instance no_bids = instance;
+  no_bids.bids.clear();
+  const IndexedInstance ix = index_instance(no_bids);
+  std::vector<Bid> bids;
+  const auto robots = static_cast<int>(instance.robots.size());
+  const auto in_auction = [&](int r) {
+    return r != ix.auctioneer && ix.robot_subnetwork[static_cast<std::size_t>(r)] == ix.auction_subnetwork;
+  };
+  for (const int node : ix.preorder) {
+    const IndexedNode& n = ix.nodes[static_cast<std::size_t>(node)];
+    const std::string& node_id = instance.tree.nodes[static_cast<std::size_t>(node)].id;
+    if (n.kind == NodeKind::Leaf) {
+      for (int r = 0; r < robots; ++r) {
+        if (!in_auction(r)) continue;
+        if (capable(ix, r, node)) {
+          const LeafCost lc = leaf_cost(instance, ix, r, node);
+          bids.push_back({instance.robots[static_cast<std::size_t>(r)].id, node_id, lc.travel + lc.execute, lc.execute,
+                          lc.travel, {}});
+          continue;
+        }
+        if (!options.indirect_bids) continue;
+        // Eq. 2: the best acquaintance able to do the leaf.
+        const Robot& relay = instance.robots[static_cast<std::size_t>(r)];
+        double best = std::numeric_limits<double>::infinity();
+        Bid bid;
+        for (int s = 0; s < robots; ++s) {
+          const double degree = instance.acquaintance(r, s);
+          if (s == r || s == ix.auctioneer || degree <= 0.0 || !capable(ix, s, node)) continue;
+          const Robot& executor = instance.robots[static_cast<std::size_t>(s)];
+          const double relay_time = distance(relay.position, executor.position) / relay.speed;
+          const LeafCost lc = leaf_cost(instance, ix, s, node);
+          const double cost = (lc.travel + lc.execute + options.relay_cost_factor * relay_time) / (degree * degree);
+          if (cost < best) {
+            best = cost;
+            bid = {relay.id, node_id, cost, lc.execute, relay_time + lc.travel, executor.id};
+          }
+        }
+        if (std::isfinite(best)) bids.push_back(std::move(bid));
+      }
+      continue;
+    }
+    if (!options.inner_bids) continue;
+    std::vector<std::vector<int>> subtrees;
+    solution_subtrees(ix, node, subtrees);
+    for (int r = 0; r < robots; ++r) {
+      if (!in_auction(r)) continue;
+      std::optional<Serial> best;
+      for (const auto& leaves : subtrees) {
+        const auto plan = serial_plan(instance, ix, r, node, leaves);
+        if (plan && (!best || plan->cost < best->cost)) best = plan;
+      }
+      if (best) {
+        bids.push_back({instance.robots[static_cast<std::size_t>(r)].id, node_id, best->cost, best->duration,
+                        best->earliest_start, {}});
+      }
+    }
+  }
+  return bids;
+}
+
+std::vector<Reserve> model_reserves(const Instance& instance) {
+  Instance no_bids = instance;
+  no_bids.bids.clear();
+  no_bids.auction.reserves.clear();
+  const IndexedInstance ix = index_instance(no_bids);
+  std::vector<Reserve> reserves;
+  for (const int node : ix.preorder) {
+    if (ix.nodes[static_cast<std::size_t>(node)].kind != NodeKind::Leaf || !capable(ix, ix.auctioneer, node)) continue;
+    const LeafCost lc = leaf_cost(instance, ix, ix.auctioneer, node);
+    reserves.push_back({instance.tree.nodes[static_cast<std::size_t>(node)].id, lc.travel + lc.execute, lc.execute, lc.travel});
+  }
+  return reserves;
+}
+
+}  // namespace coba::model
