@@ -19,6 +19,8 @@ void add_temporal_commands(CLI::App& app, int& exit_code);
 void add_proof_commands(CLI::App& app, int& exit_code);
 /// Registers `coba check` (validate + static check of the task tree).
 void add_check_commands(CLI::App& app, int& exit_code);
+/// Registers `coba gen` (random instances).
+void add_gen_commands(CLI::App& app, int& exit_code);
 /// Registers `coba verify` and `coba gantt`.
 void add_verify_commands(CLI::App& app, int& exit_code);
 /// Registers `coba repair`.

@@ -9,6 +9,7 @@
 
 #include "../temporal/oracle.hpp"
 #include "coba/model/cost_model.hpp"
+#include "coba/model/generate.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
@@ -358,6 +359,49 @@ RC_GTEST_PROP(TreeCheckProperty, AgreesWithBruteForceOnSmallTrees, ()) {
     RC_ASSERT(report.readable);
     for (const auto& v : report.proofs) RC_ASSERT(v.valid);
   }
+}
+
+GenerateOptions random_options() {
+  GenerateOptions o;
+  o.seed = *rc::gen::arbitrary<std::uint64_t>();
+  o.robots = *rc::gen::inRange(1, 9);
+  o.types = *rc::gen::inRange(1, 4);
+  o.subnetworks = *rc::gen::inRange(1, std::min(3, o.robots) + 1);
+  o.depth = *rc::gen::inRange(0, 4);
+  o.min_branching = *rc::gen::inRange(1, 3);
+  o.max_branching = o.min_branching + *rc::gen::inRange(0, 3);
+  o.max_nodes = *rc::gen::inRange(1, 40);
+  o.or_share = *rc::gen::inRange(0, 11) / 10.0;
+  o.constraint_density = *rc::gen::inRange(0, 11) / 10.0;
+  o.tightness = *rc::gen::inRange(0, 11) / 10.0;
+  o.point_constraint_share = *rc::gen::inRange(0, 11) / 10.0;
+  o.window_share = *rc::gen::inRange(0, 11) / 10.0;
+  o.acquaintance_density = *rc::gen::inRange(0, 11) / 10.0;
+  o.inner_bid_share = *rc::gen::inRange(0, 11) / 10.0;
+  return o;
+}
+
+RC_GTEST_PROP(Generate, InstancesAreValidDeterministicAndPlantedConsistent, ()) {
+  const GenerateOptions o = random_options();
+  RC_ASSERT(check_options(o).empty());
+  const Instance inst = generate_instance(o);
+  for (const Problem& p : validate(inst)) RC_FAIL(p.describe());
+  RC_ASSERT(static_cast<int>(inst.tree.nodes.size()) <= std::max(o.max_nodes, 1));
+  RC_ASSERT(dump(generate_instance(o)) == dump(inst));
+  const LoadResult again = load_instance_text(dump(inst), "gen");
+  RC_ASSERT(again.ok());
+  RC_ASSERT(dump(again.instance) == dump(inst));
+  // The hidden schedule satisfies every planted constraint, for every OR choice.
+  const TreeCheck check = check_tree(index_instance(inst));
+  RC_ASSERT(check.status == temporal::SolveStatus::Consistent);
+}
+
+TEST(Generate, DefaultsAreSmall) {
+  const Instance inst = generate_instance({});
+  EXPECT_LE(inst.tree.nodes.size(), 25U);
+  EXPECT_EQ(inst.robots.size(), 5U);
+  EXPECT_FALSE(inst.bids.empty());
+  EXPECT_TRUE(validate(inst).empty());
 }
 
 }  // namespace
