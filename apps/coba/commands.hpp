@@ -21,6 +21,8 @@ void add_proof_commands(CLI::App& app, int& exit_code);
 void add_check_commands(CLI::App& app, int& exit_code);
 /// Registers `coba gen` (random instances).
 void add_gen_commands(CLI::App& app, int& exit_code);
+/// Registers `coba solve` (exact clearing).
+void add_solve_commands(CLI::App& app, int& exit_code);
 /// Registers `coba verify` and `coba gantt`.
 void add_verify_commands(CLI::App& app, int& exit_code);
 /// Registers `coba repair`.

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   coba::apps::add_proof_commands(app, exit_code);
   coba::apps::add_check_commands(app, exit_code);
   coba::apps::add_gen_commands(app, exit_code);
+  coba::apps::add_solve_commands(app, exit_code);
   coba::apps::add_verify_commands(app, exit_code);
   coba::apps::add_repair_commands(app, exit_code);
   try {

@@ -1,0 +1,137 @@
+// coba solve INSTANCE: the exact clearing (SPEC §4) by branch-and-bound or CBC.
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "coba/atomic_file.hpp"
+#include "coba/commands.hpp"
+#include "coba/model/indexed.hpp"
+#include "coba/model/json_io.hpp"
+#include "coba/model/load.hpp"
+#include "coba/solver/branch_and_bound.hpp"
+
+namespace coba::apps {
+namespace {
+
+struct SolveOptions {
+  std::string instance;
+  std::string backend = "bb";
+  double time_limit = 0.0;
+  std::uint64_t node_limit = 0;
+  std::string output;
+  bool json = false;
+  bool stats = false;
+};
+
+int run_solve(const SolveOptions& opt) {
+  const model::LoadResult loaded = model::load_instance(opt.instance);
+  if (!loaded.error.message.empty()) {
+    std::cerr << "coba: " << loaded.error.describe() << '\n';
+    return kExitBadInput;
+  }
+  if (!loaded.problems.empty()) {
+    std::cerr << "coba: " << opt.instance << ": not a meaningful instance:\n";
+    for (const model::Problem& p : loaded.problems) std::cerr << "  " << p.describe() << '\n';
+    return kExitBadInput;
+  }
+  const model::IndexedInstance ix = model::index_instance(loaded.instance);
+  solver::ClearingOptions co;
+  co.time_limit_s = opt.time_limit;
+  co.node_limit = opt.node_limit;
+  solver::BranchAndBoundStats stats;
+  const solver::ClearingResult r = solver::solve_branch_and_bound(ix, co, &stats);
+
+  if (r.has_allocation && !opt.output.empty()) {
+    AtomicFile out(opt.output);
+    std::string error;
+    if (!out.is_open()) {
+      std::cerr << "coba: " << opt.output << ": cannot write the allocation\n";
+      return kExitBadInput;
+    }
+    model::write_allocation(out.stream(), r.allocation);
+    if (!out.commit(error)) {
+      std::cerr << "coba: " << error << '\n';
+      return kExitBadInput;
+    }
+  }
+  if (opt.json) {
+    nlohmann::json j;
+    j["instance"] = opt.instance;
+    j["backend"] = opt.backend;
+    j["status"] = solver::to_string(r.status);
+    if (r.has_allocation) {
+      j["cost"] = r.cost;
+      std::ostringstream a;
+      model::write_allocation(a, r.allocation);
+      j["allocation"] = nlohmann::json::parse(a.str());
+    }
+    j["lower_bound"] = r.lower_bound == model::kInfinity ? nlohmann::json(nullptr) : nlohmann::json(r.lower_bound);
+    if (r.status == solver::ClearingStatus::Unallocatable) {
+      j["reason"] = solver::to_string(r.reason);
+      j["absent_leaves"] = r.absent_leaves;
+    }
+    if (!r.explanation.empty()) j["explanation"] = r.explanation;
+    j["stats"] = {{"nodes", stats.nodes},
+                  {"bound_prunes", stats.bound_prunes},
+                  {"conflict_prunes", stats.conflict_prunes},
+                  {"temporal_prunes", stats.temporal_prunes},
+                  {"schedules", stats.schedules},
+                  {"incumbents", stats.incumbents},
+                  {"root_bound", stats.root_bound},
+                  {"seconds", stats.seconds}};
+    std::cout << j.dump(2) << '\n';
+  } else {
+    switch (r.status) {
+      case solver::ClearingStatus::Optimal:
+        fmt::print("{}: optimal, cost {}\n", opt.instance, r.cost);
+        break;
+      case solver::ClearingStatus::Unallocatable:
+        fmt::print("{}: unallocatable ({}): {}\n", opt.instance, solver::to_string(r.reason), r.explanation);
+        break;
+      case solver::ClearingStatus::Limit:
+        if (r.has_allocation) {
+          fmt::print("{}: limit reached: best cost {}, lower bound {} (gap {:.3g}%)\n", opt.instance, r.cost, r.lower_bound,
+                     r.cost > 0 ? 100.0 * (r.cost - r.lower_bound) / r.cost : 0.0);
+        } else {
+          fmt::print("{}: limit reached: no allocation found, lower bound {}\n", opt.instance, r.lower_bound);
+        }
+        break;
+    }
+    if (r.has_allocation) {
+      for (const model::Award& a : r.allocation.awards) {
+        std::string who = a.winner == model::WinnerKind::Reserve ? "reserve"
+                          : a.winner == model::WinnerKind::Indirect ? a.robot + " via " + a.executor
+                                                                     : a.robot;
+        fmt::print("  {} -> {} at {} (cost {})\n", a.node, who, a.start, a.cost.value_or(0.0));
+      }
+    }
+    if (opt.stats) fmt::print("{}", solver::format_stats(stats));
+  }
+  switch (r.status) {
+    case solver::ClearingStatus::Optimal: return kExitOk;
+    case solver::ClearingStatus::Unallocatable: return kExitNegative;
+    case solver::ClearingStatus::Limit: return kExitUnknown;
+  }
+  return kExitNegative;
+}
+
+}  // namespace
+
+void add_solve_commands(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<SolveOptions>();
+  CLI::App* solve = app.add_subcommand(
+      "solve", "Clear one auction exactly: the minimum-cost allocation, or why none exists; exit 0 optimal, 1 "
+               "unallocatable, 2 bad input, 3 stopped by a limit");
+  solve->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md)")->required();
+  solve->add_option("--backend", opt->backend, "bb (branch-and-bound)")->check(CLI::IsMember({"bb"}))->capture_default_str();
+  solve->add_option("--time-limit", opt->time_limit, "Seconds (0: none)")->check(CLI::NonNegativeNumber);
+  solve->add_option("--node-limit", opt->node_limit, "Search nodes (0: none)");
+  solve->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md)");
+  solve->add_flag("--json", opt->json, "Print the result as JSON");
+  solve->add_flag("--stats", opt->stats, "Print search statistics");
+  solve->callback([opt, &exit_code] { exit_code = run_solve(*opt); });
+}
+
+}  // namespace coba::apps
