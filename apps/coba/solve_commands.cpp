@@ -11,6 +11,7 @@
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
 #include "coba/solver/branch_and_bound.hpp"
+#include "coba/solver/certificate.hpp"
 
 namespace coba::apps {
 namespace {
@@ -21,6 +22,7 @@ struct SolveOptions {
   double time_limit = 0.0;
   std::uint64_t node_limit = 0;
   std::string output;
+  std::string proof;
   bool json = false;
   bool stats = false;
 };
@@ -41,7 +43,26 @@ int run_solve(const SolveOptions& opt) {
   co.time_limit_s = opt.time_limit;
   co.node_limit = opt.node_limit;
   solver::BranchAndBoundStats stats;
-  const solver::ClearingResult r = solver::solve_branch_and_bound(ix, co, &stats);
+  solver::CertificateWriter certificate(ix);
+  const solver::ClearingResult r =
+      solver::solve_branch_and_bound(ix, co, &stats, opt.proof.empty() ? nullptr : &certificate);
+  if (!opt.proof.empty()) {
+    if (r.status == solver::ClearingStatus::Limit) {
+      std::cerr << "coba: stopped by a limit: nothing proven, no certificate written to " << opt.proof << '\n';
+    } else {
+      AtomicFile out(opt.proof);
+      std::string error;
+      if (!out.is_open()) {
+        std::cerr << "coba: " << opt.proof << ": cannot write the certificate\n";
+        return kExitBadInput;
+      }
+      certificate.write(out.stream(), r, co.tolerance);
+      if (!out.commit(error)) {
+        std::cerr << "coba: " << error << '\n';
+        return kExitBadInput;
+      }
+    }
+  }
 
   if (r.has_allocation && !opt.output.empty()) {
     AtomicFile out(opt.output);
@@ -129,6 +150,8 @@ void add_solve_commands(CLI::App& app, int& exit_code) {
   solve->add_option("--time-limit", opt->time_limit, "Seconds (0: none)")->check(CLI::NonNegativeNumber);
   solve->add_option("--node-limit", opt->node_limit, "Search nodes (0: none)");
   solve->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md)");
+  solve->add_option("--proof", opt->proof,
+                    "Write an optimality (or unallocatability) certificate (docs/clearing-certificate.md)");
   solve->add_flag("--json", opt->json, "Print the result as JSON");
   solve->add_flag("--stats", opt->stats, "Print search statistics");
   solve->callback([opt, &exit_code] { exit_code = run_solve(*opt); });
