@@ -97,6 +97,7 @@ int run_solve(const SolveOptions& opt) {
     j["stats"] = {{"nodes", stats.nodes},
                   {"bound_prunes", stats.bound_prunes},
                   {"conflict_prunes", stats.conflict_prunes},
+                  {"robot_prunes", stats.robot_prunes},
                   {"temporal_prunes", stats.temporal_prunes},
                   {"schedules", stats.schedules},
                   {"incumbents", stats.incumbents},

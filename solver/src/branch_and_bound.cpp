@@ -64,6 +64,40 @@ class Search {
     return used_[static_cast<std::size_t>(b.robot)] == 0 && (b.executor < 0 || used_[static_cast<std::size_t>(b.executor)] == 0);
   }
 
+  /// Fewest robots that can cover node v with the robots still free (a reserve
+  /// needs none, a direct award one, an indirect award two); a large number if
+  /// v cannot be covered. Robots in `reach` are those some such cover could use.
+  int robots_needed(int v, std::vector<char>& reach) {
+    constexpr int kNever = 1 << 20;
+    const IndexedNode& node = ix_.nodes[static_cast<std::size_t>(v)];
+    int best = node.reserve >= 0 ? 0 : kNever;
+    for (const int b : node.bids) {
+      const IndexedBid& bid = ix_.bids[static_cast<std::size_t>(b)];
+      if (!bid.usable() || !free(bid)) continue;
+      reach[static_cast<std::size_t>(bid.robot)] = 1;
+      if (bid.executor >= 0) reach[static_cast<std::size_t>(bid.executor)] = 1;
+      best = std::min(best, bid.executor >= 0 ? 2 : 1);
+    }
+    if (node.kind == NodeKind::And) {
+      int sum = 0;
+      for (const int c : node.children) sum = std::min(kNever, sum + robots_needed(c, reach));
+      best = std::min(best, sum);
+    } else if (node.kind == NodeKind::Or) {
+      for (const int c : node.children) best = std::min(best, robots_needed(c, reach));
+    }
+    return best;
+  }
+
+  /// True when the open nodes need more robots than those free ones that
+  /// could serve them: no completion can staff them (a robot conflict).
+  bool short_of_robots() {
+    std::vector<char> reach(used_.size(), 0);
+    long needed = 0;
+    for (const int v : open_) needed += robots_needed(v, reach);
+    const long available = std::count(reach.begin(), reach.end(), char{1});
+    return needed > available;
+  }
+
   double bound() {
     std::fill(memo_.begin(), memo_.end(), -1.0);
     double sum = cost_;
@@ -115,6 +149,12 @@ class Search {
     if (b >= best_cost_ - opt_.tolerance || b == kInfinity) {
       ++stats_.bound_prunes;
       if (tracer_ != nullptr) tracer_->closed_by_bound(id, b);
+      return;
+    }
+    // The certificate format has no closure for this argument yet, so a traced
+    // search does without it (larger, still complete).
+    if (tracer_ == nullptr && short_of_robots()) {
+      ++stats_.robot_prunes;
       return;
     }
     // Branch on the open node with the fewest options (forced ones first).
@@ -286,9 +326,9 @@ class Search {
 
 std::string format_stats(const BranchAndBoundStats& s) {
   return fmt::format(
-      "nodes: {}\nbound_prunes: {}\nconflict_prunes: {}\ntemporal_prunes: {}\nschedules: {}\nincumbents: {}\n"
-      "root_bound: {}\nseconds: {:.6f}\n",
-      s.nodes, s.bound_prunes, s.conflict_prunes, s.temporal_prunes, s.schedules, s.incumbents, s.root_bound, s.seconds);
+      "nodes: {}\nbound_prunes: {}\nconflict_prunes: {}\nrobot_prunes: {}\ntemporal_prunes: {}\nschedules: {}\n"
+      "incumbents: {}\nroot_bound: {}\nseconds: {:.6f}\n",
+      s.nodes, s.bound_prunes, s.conflict_prunes, s.robot_prunes, s.temporal_prunes, s.schedules, s.incumbents, s.root_bound, s.seconds);
 }
 
 ClearingResult solve_branch_and_bound(const IndexedInstance& ix, const ClearingOptions& options,

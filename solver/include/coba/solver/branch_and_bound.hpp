@@ -56,6 +56,7 @@ struct BranchAndBoundStats {
   std::uint64_t nodes = 0;            ///< search nodes created
   std::uint64_t bound_prunes = 0;     ///< nodes closed by their bound
   std::uint64_t conflict_prunes = 0;  ///< options skipped because a robot was already used
+  std::uint64_t robot_prunes = 0;     ///< nodes whose open part needs more robots than can serve it
   std::uint64_t temporal_prunes = 0;  ///< complete coverings without a schedule
   std::uint64_t schedules = 0;        ///< schedule searches (DTP solves)
   std::uint64_t incumbents = 0;       ///< improving allocations found
