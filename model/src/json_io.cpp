@@ -1,6 +1,7 @@
 #include "coba/model/json_io.hpp"
 
 #include "json_pointer.hpp"
+#include "coba/temporal/json_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -340,16 +341,15 @@ void read_instance_doc(const json& doc, InstanceRead& out) {
       Reserve res;
       res.node = as_string(require(r, p, "node"), at(p, "node"));
       res.cost = as_number(require(r, p, "cost"), at(p, "cost"));
+      // Absent: the leaf's nominal duration. A reserve on an unknown or inner
+      // node is validate()'s to report; its duration then does not matter.
       const auto duration = optional_number(r, p, "duration");
+      res.duration = 1.0;
       if (duration) {
         res.duration = *duration;
       } else {
-        res.duration = -1.0;  // the leaf's nominal duration, filled in below
         for (const TaskNode& node : inst.tree.nodes) {
           if (node.id == res.node && node.kind == NodeKind::Leaf) res.duration = node.duration;
-        }
-        if (res.duration < 0.0) {
-          throw ShapeError{p, "\"duration\" is required unless \"node\" names a leaf (whose duration is the default)"};
         }
       }
       res.earliest_start = optional_number(r, p, "earliest_start").value_or(0.0);
@@ -416,20 +416,7 @@ void read_allocation_doc(const json& doc, Allocation& out) {
 }
 
 /// Parses `text` as JSON; on a syntax error fills `error` with its line.
-bool parse_json(std::string_view text, json& doc, InputError& error) {
-  try {
-    doc = json::parse(text.begin(), text.end());
-    return true;
-  } catch (const json::parse_error& e) {
-    const std::size_t upto = std::min(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    error.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
-    std::string what = e.what();
-    // nlohmann's message starts "[json.exception.parse_error.101] parse error at line L, column C: ..."
-    if (const auto colon = what.find("] "); colon != std::string::npos) what = what.substr(colon + 2);
-    error.message = "malformed JSON: " + what;
-    return false;
-  }
-}
+bool parse_json(std::string_view text, json& doc, InputError& error) { return temporal::parse_json_text(text, doc, error); }
 
 bool read_file(const std::string& path, std::string& text, InputError& error) {
   std::ifstream in(path, std::ios::binary);
