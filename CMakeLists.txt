@@ -13,6 +13,7 @@ option(COBA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(COBA_BUILD_TESTS "Build the tests" ON)
 option(COBA_BUILD_BENCH "Build the benchmarks" ON)
 option(COBA_WERROR "Treat warnings as errors" ON)
+option(COBA_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/CobaTarget.cmake)
@@ -37,12 +38,11 @@ endif()
 # Modules, bottom up; a module links only modules listed before it.
 add_subdirectory(temporal)
 add_subdirectory(model)
-add_subdirectory(proofs)
-foreach(module verify solver)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+add_subdirectory(verify)
+add_subdirectory(proofs)  # uses model and verify
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
+  add_subdirectory(solver)
+endif()
 add_subdirectory(apps)
 
 if(COBA_BUILD_TESTS)
@@ -51,6 +51,9 @@ if(COBA_BUILD_TESTS)
 endif()
 if(COBA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(COBA_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The CMake package: find_package(coba) gives coba::temporal, coba::proofs.

@@ -1,13 +1,24 @@
 #!/usr/bin/env bash
-# The main job on the bundled example: installs what is missing, builds, then
-# decides the bundled temporal networks and checks the proofs it wrote.
+# The main job on a bundled example: installs what is missing, builds, then
+# takes one disaster-response site (data/examples/disaster) through coba:
+# check the instance, clear the auction exactly with a certificate, verify
+# the allocation and the certificate independently, draw it, and repair a
+# broken schedule.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
 coba="$root/build/apps/coba"
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
-echo "== coba temporal solve data/temporal/example.gqr --proof"
-"$coba" temporal solve "$root/data/temporal/example.gqr" --proof "$out/example.proof"
-echo "== coba proof check (independent checker)"
-"$coba" proof check "$out/example.proof"
+site="$root/data/examples/disaster"
+out="${COBA_EXAMPLE_OUT:-$root/build/example}"
+mkdir -p "$out"
+run() { echo; echo "== coba $*"; "$coba" "$@"; }
+run check "$site/instance.json"
+run solve "$site/instance.json" --proof "$out/disaster.cert" -o "$out/disaster.allocation.json"
+run verify "$site/instance.json" "$out/disaster.allocation.json"
+run proof check "$out/disaster.cert" --instance "$site/instance.json"
+run gantt "$site/instance.json" "$out/disaster.allocation.json" -o "$out/disaster.svg"
+echo; echo "== coba verify on an allocation broken on purpose (exit 1 expected)"
+"$coba" verify "$site/instance.json" "$site/bad-times.json" || true
+run repair "$site/instance.json" "$site/bad-times.json" -o "$out/disaster.repaired.json"
+run verify "$site/instance.json" "$out/disaster.repaired.json"
+echo; echo "outputs in $out (the Gantt chart: $out/disaster.svg)"

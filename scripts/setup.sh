@@ -26,6 +26,7 @@ packages=(
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
   hyperfine python3-jsonschema
+  clang libclang-rt-14-dev
 )
 
 missing=()

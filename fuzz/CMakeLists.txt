@@ -1,0 +1,29 @@
+# libFuzzer targets, one per reader (README.md beside this file; scripts/fuzz.sh
+# builds and runs them). Only in a clang build of its own, configured with
+# -DCOBA_FUZZ=ON; the normal build replays their regression inputs through the
+# same entry points instead (tests/fuzz/).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "COBA_FUZZ=ON needs clang: configure with CC=clang CXX=clang++")
+endif()
+if(COBA_SANITIZE)
+  message(FATAL_ERROR "COBA_FUZZ=ON brings its own sanitizers: configure with COBA_SANITIZE=OFF")
+endif()
+
+set(COBA_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+# Coverage feedback and the sanitizers inside the libraries under test.
+foreach(lib coba_temporal coba_model coba_proofs)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${COBA_FUZZ_SANITIZERS})
+endforeach()
+
+set(COBA_FUZZ_TARGETS instance allocation gqr temporal_json proof CACHE INTERNAL "")
+foreach(name IN LISTS COBA_FUZZ_TARGETS)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE coba::model coba::proofs coba::temporal nlohmann_json::nlohmann_json)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${COBA_FUZZ_SANITIZERS})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${COBA_FUZZ_SANITIZERS})
+  coba_warnings(fuzz_${name})
+endforeach()
+add_custom_target(fuzz_all)
+foreach(name IN LISTS COBA_FUZZ_TARGETS)
+  add_dependencies(fuzz_all fuzz_${name})
+endforeach()

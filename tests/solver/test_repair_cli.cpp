@@ -1,0 +1,153 @@
+// `coba repair` as a user runs it: where the allocation and the report go,
+// exit codes, proofs, and that `coba verify` accepts what it writes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "coba/model/json_io.hpp"
+
+namespace {
+
+struct CommandRun {
+  int code = -1;
+  std::string out;  // standard output
+  std::string err;  // standard error
+};
+
+std::filesystem::path scratch() {
+  auto dir = std::filesystem::path(COBA_BINARY_DIR) / "repair-cli-test";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+CommandRun run(const std::string& args) {
+  const auto err_file = scratch() / "stderr.txt";
+  const std::string command = std::string(COBA_EXE) + " " + args + " 2>" + err_file.string();
+  CommandRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t got = 0;
+  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err_file);
+  return r;
+}
+
+std::string data(const std::string& name) { return std::string(COBA_SOURCE_DIR) + "/tests/data/solver/" + name; }
+
+bool contains(const std::string& text, const std::string& needle) { return text.find(needle) != std::string::npos; }
+
+TEST(RepairCli, WithoutOutputTheAllocationGoesToStdoutAndTheReportToStderr) {
+  const CommandRun r = run("repair " + data("two-leaves.json") + " " + data("overlap.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "A: start 20 -> 18 (shift -2)\n")) << r.err;
+  EXPECT_TRUE(contains(r.err, "B: start 26 -> 28 (shift +2)\n")) << r.err;
+  EXPECT_TRUE(contains(r.err, "squared shift: 8\n")) << r.err;
+  const coba::model::AllocationRead read = coba::model::parse_allocation(r.out, "stdout");
+  ASSERT_TRUE(read.ok()) << read.error.describe() << "\n" << r.out;
+  ASSERT_EQ(read.allocation.awards.size(), 2U);
+  EXPECT_EQ(read.allocation.awards[0].start, 18.0);
+  EXPECT_EQ(read.allocation.awards[0].end, 28.0);  // a reported end moves with its start
+  EXPECT_EQ(read.allocation.awards[1].start, 28.0);
+  EXPECT_EQ(read.allocation.milestones.at("handover"), 28.0);
+}
+
+TEST(RepairCli, OutputFileIsWrittenAndVerified) {
+  const auto out = scratch() / "repaired.json";
+  std::filesystem::remove(out);
+  const CommandRun r = run("repair " + data("two-leaves.json") + " " + data("overlap.json") + " -o " + out.string() + " --stats");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "A: start 20 -> 18 (shift -2)\n")) << r.out;
+  EXPECT_TRUE(contains(r.err, "qps: 1\n")) << r.err;
+  const coba::model::AllocationRead read = coba::model::read_allocation_file(out.string());
+  ASSERT_TRUE(read.ok()) << read.error.describe();
+  EXPECT_EQ(read.allocation.awards[1].start, 28.0);
+  const CommandRun verified = run("verify " + data("two-leaves.json") + " " + out.string());
+  EXPECT_EQ(verified.code, 0) << verified.out << verified.err;
+}
+
+TEST(RepairCli, FeasibleScheduleIsReportedUnchanged) {
+  const CommandRun r = run("repair " + data("two-leaves.json") + " " + data("feasible.json") + " -o - --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(r.err);
+  EXPECT_EQ(report["status"], "repaired");
+  EXPECT_EQ(report["squared_shift"], 0.0);
+  EXPECT_EQ(report["stats"]["qps"], 0);
+  const coba::model::AllocationRead read = coba::model::parse_allocation(r.out, "stdout");
+  ASSERT_TRUE(read.ok()) << r.out;
+  EXPECT_EQ(read.allocation.milestones.at("handover"), 12.0);  // the given time, which fits
+}
+
+TEST(RepairCli, NoScheduleExitsOneWithTheReason) {
+  const auto proof = scratch() / "metric-proof.txt";
+  std::filesystem::remove(proof);
+  const CommandRun r =
+      run("repair " + data("deadline.json") + " " + data("deadline-alloc.json") + " --proof " + proof.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;  // no allocation
+  EXPECT_TRUE(contains(r.err, "B must end by 150")) << r.err;
+  EXPECT_TRUE(contains(r.err, "B cannot start before 148")) << r.err;
+  EXPECT_TRUE(contains(r.err, "no proof written")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(proof));
+}
+
+TEST(RepairCli, QualitativeInconsistencyWritesACheckableProof) {
+  const auto proof = scratch() / "cycle-proof.txt";
+  const auto out = scratch() / "not-written.json";
+  std::filesystem::remove(out);
+  const CommandRun r = run("repair " + data("cycle.json") + " " + data("cycle-alloc.json") + " --proof " + proof.string() +
+                           " -o " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.out, "inconsistent")) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(contains(slurp(proof), "% var 1 = node A")) << slurp(proof);
+  const CommandRun checked = run("proof check " + proof.string());
+  EXPECT_EQ(checked.code, 0) << checked.out << checked.err;
+  EXPECT_TRUE(contains(checked.out, "unsat proof valid")) << checked.out;
+}
+
+TEST(RepairCli, WrongWinnersExitOne) {
+  const CommandRun r = run("repair " + data("two-leaves.json") + " " + data("wrong-winner.json"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.err, "rB has no direct bid on this node")) << r.err;
+  EXPECT_TRUE(contains(r.err, "repair only moves start times")) << r.err;
+}
+
+TEST(RepairCli, UnreadableInputExitsTwo) {
+  EXPECT_EQ(run("repair " + data("no-such.json") + " " + data("overlap.json")).code, 2);
+  const CommandRun swapped = run("repair " + data("two-leaves.json") + " " + data("two-leaves.json"));
+  EXPECT_EQ(swapped.code, 2);
+  EXPECT_TRUE(contains(swapped.err, "unknown member")) << swapped.err;
+  const auto meaningless = scratch() / "dangling.json";
+  std::ofstream(meaningless) << R"({"types":[{"id":"T"}],"robots":[{"id":"a","type":"T"}],
+    "tree":{"root":"x","nodes":[{"id":"x","kind":"AND","children":["t9"]}]},"auction":{"auctioneer":"a"}})";
+  const CommandRun problems = run("repair " + meaningless.string() + " " + data("overlap.json"));
+  EXPECT_EQ(problems.code, 2);
+  EXPECT_TRUE(contains(problems.err, "unknown node id")) << problems.err;
+  EXPECT_EQ(run("repair " + data("two-leaves.json") + " " + data("overlap.json") + " --margin 0").code, 2);
+  EXPECT_EQ(run("repair " + data("two-leaves.json")).code, 2);
+}
+
+TEST(RepairCli, HelpDocumentsWhereTheOutputGoes) {
+  const CommandRun r = run("repair --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "standard output")) << r.out;
+  EXPECT_TRUE(contains(r.out, "--qp-limit")) << r.out;
+}
+
+}  // namespace
