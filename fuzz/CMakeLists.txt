@@ -10,9 +10,12 @@ if(COBA_SANITIZE)
 endif()
 
 set(COBA_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-# Coverage feedback and the sanitizers inside the libraries under test.
-foreach(lib coba_temporal coba_model coba_proofs)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${COBA_FUZZ_SANITIZERS})
+# Coverage feedback and the sanitizers inside the libraries under test (and
+# those they link: proofs/ uses verify/).
+foreach(lib coba_temporal coba_model coba_verify coba_proofs)
+  if(TARGET ${lib})
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${COBA_FUZZ_SANITIZERS})
+  endif()
 endforeach()
 
 set(COBA_FUZZ_TARGETS instance allocation gqr temporal_json proof CACHE INTERNAL "")

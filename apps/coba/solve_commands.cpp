@@ -12,6 +12,7 @@
 #include "coba/model/load.hpp"
 #include "coba/solver/branch_and_bound.hpp"
 #include "coba/solver/certificate.hpp"
+#include "coba/solver/milp.hpp"
 
 namespace coba::apps {
 namespace {
@@ -23,6 +24,7 @@ struct SolveOptions {
   std::uint64_t node_limit = 0;
   std::string output;
   std::string proof;
+  std::string write_lp;
   bool json = false;
   bool stats = false;
 };
@@ -42,10 +44,40 @@ int run_solve(const SolveOptions& opt) {
   solver::ClearingOptions co;
   co.time_limit_s = opt.time_limit;
   co.node_limit = opt.node_limit;
+  if (!opt.write_lp.empty()) {
+    AtomicFile lp(opt.write_lp);
+    std::string error;
+    solver::MilpOptions mo;
+    mo.limits = co;
+    const solver::LpExport exported = lp.is_open() ? solver::write_lp(ix, mo, lp.stream()) : solver::LpExport{};
+    if (!lp.is_open() || !exported.ok || !lp.commit(error)) {
+      std::cerr << "coba: " << opt.write_lp << ": cannot write the LP: " << (exported.error.empty() ? error : exported.error)
+                << '\n';
+      return kExitBadInput;
+    }
+  }
   solver::BranchAndBoundStats stats;
+  solver::MilpStats milp_stats;
   solver::CertificateWriter certificate(ix);
-  const solver::ClearingResult r =
-      solver::solve_branch_and_bound(ix, co, &stats, opt.proof.empty() ? nullptr : &certificate);
+  solver::ClearingResult r;
+  if (opt.backend == "cbc") {
+    if (!opt.proof.empty()) {
+      std::cerr << "coba: --proof needs --backend bb (the certificate is the branch-and-bound tree)\n";
+      return kExitBadInput;
+    }
+    solver::MilpOptions mo;
+    mo.limits = co;
+    solver::MilpResult m = solver::solve_milp(ix, mo);
+    if (!m.error.empty()) {
+      std::cerr << "coba: CBC failed: " << m.error << '\n';
+      return kExitInternal;
+    }
+    r = std::move(m.clearing);
+    milp_stats = m.stats;
+    stats.seconds = m.stats.seconds;
+  } else {
+    r = solver::solve_branch_and_bound(ix, co, &stats, opt.proof.empty() ? nullptr : &certificate);
+  }
   if (!opt.proof.empty()) {
     if (r.status == solver::ClearingStatus::Limit) {
       std::cerr << "coba: stopped by a limit: nothing proven, no certificate written to " << opt.proof << '\n';
@@ -94,7 +126,12 @@ int run_solve(const SolveOptions& opt) {
       j["absent_leaves"] = r.absent_leaves;
     }
     if (!r.explanation.empty()) j["explanation"] = r.explanation;
-    j["stats"] = {{"nodes", stats.nodes},
+    if (opt.backend == "cbc") {
+      j["stats"] = {{"variables", milp_stats.variables}, {"binaries", milp_stats.binaries},
+                    {"constraints", milp_stats.constraints}, {"cbc_nodes", milp_stats.cbc_nodes},
+                    {"cbc_seconds", milp_stats.cbc_seconds}, {"seconds", milp_stats.seconds}};
+    } else {
+      j["stats"] = {{"nodes", stats.nodes},
                   {"bound_prunes", stats.bound_prunes},
                   {"conflict_prunes", stats.conflict_prunes},
                   {"robot_prunes", stats.robot_prunes},
@@ -103,6 +140,7 @@ int run_solve(const SolveOptions& opt) {
                   {"incumbents", stats.incumbents},
                   {"root_bound", stats.root_bound},
                   {"seconds", stats.seconds}};
+    }
     std::cout << j.dump(2) << '\n';
   } else {
     switch (r.status) {
@@ -129,7 +167,7 @@ int run_solve(const SolveOptions& opt) {
         fmt::print("  {} -> {} at {} (cost {})\n", a.node, who, a.start, a.cost.value_or(0.0));
       }
     }
-    if (opt.stats) fmt::print("{}", solver::format_stats(stats));
+    if (opt.stats) fmt::print("{}", opt.backend == "cbc" ? solver::format_stats(milp_stats) : solver::format_stats(stats));
   }
   switch (r.status) {
     case solver::ClearingStatus::Optimal: return kExitOk;
@@ -147,7 +185,10 @@ void add_solve_commands(CLI::App& app, int& exit_code) {
       "solve", "Clear one auction exactly: the minimum-cost allocation, or why none exists; exit 0 optimal, 1 "
                "unallocatable, 2 bad input, 3 stopped by a limit");
   solve->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md)")->required();
-  solve->add_option("--backend", opt->backend, "bb (branch-and-bound)")->check(CLI::IsMember({"bb"}))->capture_default_str();
+  solve->add_option("--backend", opt->backend, "bb (branch-and-bound, certificates) or cbc (the MILP, by COIN-OR CBC)")
+      ->check(CLI::IsMember({"bb", "cbc"}))
+      ->capture_default_str();
+  solve->add_option("--write-lp", opt->write_lp, "Also write the MILP in CPLEX LP format, for other solvers");
   solve->add_option("--time-limit", opt->time_limit, "Seconds (0: none)")->check(CLI::NonNegativeNumber);
   solve->add_option("--node-limit", opt->node_limit, "Search nodes (0: none)");
   solve->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md)");

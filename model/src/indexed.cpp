@@ -98,6 +98,10 @@ IndexedInstance index_instance(const Instance& instance) {
       if (o.executor < 0 && o.robot == b.executor) b.valid = false;
     }
   }
+  // Eq. 2 divides by a_rs²: through an acquaintance of degree 0 no bid stands.
+  for (IndexedBid& b : ix.bids) {
+    if (b.executor >= 0 && !(instance.acquaintance(b.robot, b.executor) > 0.0)) b.valid = false;
+  }
   for (IndexedBid& b : ix.bids) {
     if (ix.nodes[static_cast<std::size_t>(b.node)].kind == NodeKind::Leaf) {
       b.capable = capable(ix, b.executor >= 0 ? b.executor : b.robot, b.node);

@@ -187,6 +187,13 @@ struct Tables {
           }
         }
       }
+      // Eq. 2 divides by a_rs²: no indirect bid stands on an acquaintance of degree 0.
+      if (unusable_why[k].empty() && executor >= 0 && !(in.acquaintance(bid_robot[k], executor) > 0.0)) {
+        unusable_why[k] = fmt::format("the indirect bid of {} on {} for {} stands on acquaintance degree {} of {} "
+                                      "for {} (eq. 2 divides by its square)",
+                                      b.robot, b.node, b.executor, num(in.acquaintance(bid_robot[k], executor)),
+                                      b.robot, b.executor);
+      }
       // A leaf needs an executing robot of a capable type.
       if (unusable_why[k].empty() && kind[at(v)] == Kind::Leaf) {
         const model::Robot& exec = in.robots[at(executor >= 0 ? executor : bid_robot[k])];

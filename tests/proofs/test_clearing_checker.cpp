@@ -691,7 +691,7 @@ TEST(ClearingCheckerCorruption, DecisionOnAnUnusableBid) {
     expect_rejected(check(join(out), inst), k, "dropped (SPEC §3)");
   }
   {
-    // And no bid at all.
+    // And no bid at all (checked before the acquaintance case below, on the same line).
     std::vector<std::string> out = lines;
     std::vector<std::string> t = tokens(out[k]);
     t[3] = "award";
@@ -699,6 +699,30 @@ TEST(ClearingCheckerCorruption, DecisionOnAnUnusableBid) {
     out[k] = retoken(t);
     expect_rejected(check(join(out), inst), k, "r4 has no direct bid on T2");
   }
+}
+
+TEST(ClearingCheckerCorruption, DecisionOnAnIndirectBidThroughAcquaintanceZero) {
+  model::Instance inst = example("fig3");
+  // r6 knows nobody: its bid for r5 on t31 cannot stand (eq. 2 divides by a_rs²).
+  inst.robots.push_back({"r6", "HEAVY", {100.0, 90.0}, 1.0, "N1"});
+  inst.acquaintance.conservativeResize(7, 7);
+  inst.acquaintance.row(6).setZero();
+  inst.acquaintance.col(6).setZero();
+  inst.acquaintance(6, 6) = 1.0;
+  inst.bids.push_back({"r6", "t31", 1.0, 40.0, 70.0, "r5"});
+  ASSERT_TRUE(model::validate(inst).empty());
+  const Certified c = certify(inst);
+  const ClearingCheckReport ok = check(c.text, inst);
+  ASSERT_TRUE(ok.valid) << ok.failure;
+  EXPECT_DOUBLE_EQ(ok.cost, 240.0);  // not 101: the bid is no option
+  std::vector<std::string> lines = lines_of(c.text);
+  const std::size_t k = find_line(lines, [](const auto& t) { return t[0] == "n" && t.size() == 6 && t[3] == "award" && t[4] == "t31"; });
+  ASSERT_LT(k, lines.size());
+  std::vector<std::string> t = tokens(lines[k]);
+  t[5] = "r6";
+  t.push_back("r5");
+  lines[k] = retoken(t);
+  expect_rejected(check(join(lines), inst), k, "stands on acquaintance degree 0 of r6 for r5");
 }
 
 TEST(ClearingCheckerCorruption, DecisionOnAnotherNode) {

@@ -57,7 +57,8 @@ struct IndexedBid {
   double duration = 1.0;
   double earliest_start = 0.0;
   /// False when SPEC §3 drops the bid before clearing (an indirect bid whose
-  /// executor is in the auction's sub-network and bid directly on the node).
+  /// executor is in the auction's sub-network and bid directly on the node)
+  /// or when it is indirect through an acquaintance of degree 0 (eq. 2).
   bool valid = true;
   /// False when the bid is on a leaf that its executing robot's type cannot
   /// do (bids are claims; the checker reports an award on one as wrong-type).

@@ -6,7 +6,8 @@
 // It shares no code with the solver (coba::solver) nor with the temporal engine
 // (coba::temporal): it recomputes from the model::Instance, with its own code, the state
 // along every path of the search tree (open nodes, awards, used robots, cost), which bids
-// are usable (SPEC §3), the options of every branching, the cover bound of every closed
+// are usable (SPEC §3's drop rule, eq. 2's acquaintance degree > 0, capable types on
+// leaves), the options of every branching, the cover bound of every closed
 // node, and — for every covering claimed temporally infeasible — whether a schedule exists,
 // by enumerating every scenario (one basic relation per constraint, which child starts and
 // ends each AND node, the order of the reserve leaves) and deciding each as a system of
