@@ -269,7 +269,7 @@ void Algebra::derive_subclasses() const {
     for (unsigned r = 0; r <= all; ++r) {
       unsigned hull = all;
       for (const auto& [i, j] : kPairs) {
-        auto sign = [&](int b) {
+        auto sign = [&, i = i, j = j](int b) {  // clang < 16 cannot capture structured bindings
           const auto& v = reps[static_cast<std::size_t>(b)];
           const auto a = v[static_cast<std::size_t>(i)], c = v[static_cast<std::size_t>(j)];
           return (a > c) - (a < c) + 1;
