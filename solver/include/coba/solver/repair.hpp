@@ -58,7 +58,7 @@ struct NodeShift {
 /// Counters of one repair, printed `name: value` by format_stats().
 struct RepairStats {
   std::uint64_t nodes = 0;            ///< search nodes whose choices' STN was built (scenarios tried)
-  std::uint64_t qps = 0;              ///< QPs solved by Ipopt
+  std::uint64_t qps = 0;              ///< QPs solved by Ipopt (none where the given starts already fit)
   std::uint64_t pc_prunes = 0;        ///< choices refuted by path consistency
   std::uint64_t stn_prunes = 0;       ///< choices whose STN has a negative cycle
   std::uint64_t bound_prunes = 0;     ///< choices whose QP value is no better than the best schedule
