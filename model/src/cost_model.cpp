@@ -1,5 +1,7 @@
 #include "coba/model/cost_model.hpp"
 
+#include "allen_numbers.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -63,20 +65,7 @@ void solution_subtrees(const IndexedInstance& ix, int node, std::vector<std::vec
   }
 }
 
-/// Allen relation between [a0, a1] and [b0, b1] (a0 < a1, b0 < b1), exact.
-int allen_between(double a0, double a1, double b0, double b1) {
-  using namespace temporal::allen;
-  if (a1 < b0) return kBefore;
-  if (b1 < a0) return kAfter;
-  if (a1 == b0) return kMeets;
-  if (b1 == a0) return kMetBy;
-  if (a0 == b0 && a1 == b1) return kEquals;
-  if (a0 == b0) return a1 < b1 ? kStarts : kStartedBy;
-  if (a1 == b1) return a0 > b0 ? kFinishes : kFinishedBy;
-  if (a0 > b0 && a1 < b1) return kDuring;
-  if (a0 < b0 && a1 > b1) return kContains;
-  return a0 < b0 ? kOverlaps : kOverlappedBy;
-}
+using detail::allen_between;
 
 /// The serial execution of `leaves` by `robot`: cost, duration, earliest start;
 /// nullopt when it breaks a sibling constraint inside `top` or the subtree has

@@ -1,5 +1,7 @@
 #include "coba/model/generate.hpp"
 
+#include "allen_numbers.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -16,20 +18,7 @@ using temporal::Rng;
 
 double round2(double v) { return std::round(v * 100.0) / 100.0; }
 
-/// Allen basic relation between [a0, a1] and [b0, b1], exact.
-int allen_between(double a0, double a1, double b0, double b1) {
-  using namespace temporal::allen;
-  if (a1 < b0) return kBefore;
-  if (b1 < a0) return kAfter;
-  if (a1 == b0) return kMeets;
-  if (b1 == a0) return kMetBy;
-  if (a0 == b0 && a1 == b1) return kEquals;
-  if (a0 == b0) return a1 < b1 ? kStarts : kStartedBy;
-  if (a1 == b1) return a0 > b0 ? kFinishes : kFinishedBy;
-  if (a0 > b0 && a1 < b1) return kDuring;
-  if (a0 < b0 && a1 > b1) return kContains;
-  return a0 < b0 ? kOverlaps : kOverlappedBy;
-}
+using detail::allen_between;
 
 /// Interval-point basic relation (`> si di fi <`) of [a0, a1] to point p.
 int interval_point_between(double a0, double a1, double p) {
