@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Whole-process timings of `coba temporal pc|solve` on the inputs of the GQR
 # comparison (5 networks per file), medians over repeated runs (hyperfine),
-# plus how solve time grows with n. Prints markdown for bench/RESULTS.md.
+# plus how solve time grows with n (per network: answer, seconds/search
+# nodes). Prints markdown for bench/RESULTS.md.
 #   bench/temporal.sh [BUILD_DIR] [RUNS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,11 +22,11 @@ median() {  # command...: median wall time in seconds over $runs runs
   hyperfine --runs "$runs" --warmup 1 --export-json "$work/h.json" --style none "$*" >/dev/null 2>&1
   python3 -c "import json; print('%.3f' % json.load(open('$work/h.json'))['results'][0]['median'])"
 }
-verdicts() {  # file limit: the per-network answers and times of one run
+verdicts() {  # file limit: the per-network answers, times and search nodes of one run
   "$coba" temporal solve --json --time-limit "$2" "$1" | python3 -c "
 import sys, json
 rows = [json.loads(l) for l in sys.stdin]
-print(', '.join('%s %.2fs' % ({True: 'sat', False: 'unsat', None: 'unknown'}[r['consistent']], r['seconds']) for r in rows))"
+print(', '.join('%s %.2fs/%dn' % ({True: 'sat', False: 'unsat', None: 'unknown'}[r['consistent']], r['seconds'], r['nodes']) for r in rows))"
 }
 
 echo "| input | command | median (s) | per network |"

@@ -169,9 +169,9 @@ int run_solve(const SolveCommandOptions& opt) {
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
                  "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
-                 "\"basic_splits\": {}, \"local_search_moves\": {}, \"revisions\": {}{}}}\n",
+                 "\"basic_splits\": {}, \"local_search_moves\": {}, \"found_by_local_search\": {}, \"revisions\": {}{}}}\n",
                  json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
-                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.pc.revisions,
+                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.found_by_local_search, s.pc.revisions,
                  result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
     } else {
       const char* verdict = result.status == SolveStatus::Consistent ? "1"
@@ -182,8 +182,9 @@ int run_solve(const SolveCommandOptions& opt) {
     if (opt.stats) {
       fmt::print(std::cerr,
                  "nodes: {}\nbacktracks: {}\nrestarts: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
-                 "edges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
-                 s.nodes, s.backtracks, s.restarts, s.split_edges, s.realisation_attempts, s.basic_splits, s.pc.edges_processed,
+                 "local_search_moves: {}\nfound_by_local_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
+                 s.nodes, s.backtracks, s.restarts, s.split_edges, s.realisation_attempts, s.basic_splits, s.local_search_moves,
+                 s.found_by_local_search ? 1 : 0, s.pc.edges_processed,
                  s.pc.revisions, s.seconds);
     }
     if (result.status == SolveStatus::Consistent) {

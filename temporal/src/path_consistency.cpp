@@ -206,7 +206,8 @@ PcOutcome PathConsistency::propagate() {
         const Sort sk = kAllIntervals ? Sort::Interval : net_.sorts[static_cast<std::size_t>(k)];
         // R_ak ← R_ak ∩ (R_ab ∘ R_bk): true when it emptied R_ak.
         auto narrow = [&](int a, int b, Relation r_ab, Relation r_bk, Relation& r_ak, Sort sa, Sort sb) {
-          if (r_bk == Relation::universal({sb, sk})) return false;
+          // For intervals a constant: basic_count()'s table is not built per triangle.
+          if (kAllIntervals ? r_bk == allen::kUniversal : r_bk == Relation::universal({sb, sk})) return false;
           const Relation via = kAllIntervals ? alg_.compose_allen(r_ab, r_bk) : alg_.compose(r_ab, r_bk, {sa, sb, sk});
           const Relation narrowed = r_ak & via;
           if (narrowed == r_ak) return false;

@@ -189,7 +189,10 @@ std::uint64_t luby(std::uint64_t i) {
   }
 }
 
-constexpr std::uint64_t kRestartUnit = 64;  // backtracks
+// Backtracks. Short runs: each restart hands the next descent the local
+// search's newest configuration as phases (A(500, 9.5, 6.5): 16 solved the
+// five networks in 23 s of CPU, 64 in 27 s).
+constexpr std::uint64_t kRestartUnit = 16;
 
 class Search {
  public:
@@ -223,9 +226,18 @@ class Search {
     if (!satisfies(guide_, endpoints)) return false;
     result.status = SolveStatus::Consistent;
     result.endpoints = std::move(endpoints);
+    result.stats.found_by_local_search = true;
     return true;
   }
   bool pick_ord_horn_split(Frame& frame);
+  // Phases (edge i < j, row-major): the part of the label a solution is
+  // believed to use — first the basic relation of the local search's last
+  // configuration, then the last piece a branch on that edge survived with.
+  // Pieces meeting the phase are tried first, so a restart returns to where
+  // the search was, and the search is drawn to what the local search almost
+  // satisfied. (Value order only: completeness and proofs are unaffected.)
+  std::vector<Relation> phase_;
+  void phases_from_local_search();
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
 
@@ -236,8 +248,9 @@ class Search {
   double local_seconds_ = 0.0;
   // The local search's share of the time: it makes four moves per
   // constrained pair first, then runs at each restart until it has had this
-  // fraction of the time.
-  static constexpr double kLocalShare = 0.25;
+  // fraction of the time. Half: with breakout weights it is what finds most
+  // solutions of large tight networks, and the search follows its phases.
+  static constexpr double kLocalShare = 0.5;
   SolveOptions options_;
   ProofTracer* tracer_;
   PathConsistency pc_;
@@ -262,6 +275,16 @@ class Search {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+void Search::phases_from_local_search() {
+  const std::vector<Endpoints> ends = local_->solution();
+  const auto n = static_cast<std::size_t>(net_.size());
+  for (const auto& [i, j] : candidates_) {  // the only edges split in phase 1
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    const int b = basic_between(net_.pair(i, j), ends[ui], ends[uj]);
+    phase_[ui * n + uj] = b < 0 ? Relation{} : Relation::basic(b);
+  }
+}
+
 bool Search::limit_reached(SolveResult& result) {
   if (options_.node_limit != 0 && result.stats.nodes >= options_.node_limit) {
     result.reason = "node limit reached";
@@ -280,7 +303,8 @@ bool Search::limit_reached(SolveResult& result) {
 // Phase 1: fail first. The candidate (label not ORD-Horn) with the smallest
 // label relative to how often it took part in a refutation (dom/wdeg style:
 // the weight of the edge, and a little of its two variables'). Its pieces are
-// tried least constraining first: those whose compositions are largest.
+// tried in phase first (phase_), then least constraining first: those whose
+// compositions are largest.
 bool Search::pick_ord_horn_split(Frame& frame) {
   double best = std::numeric_limits<double>::infinity();
   bool found = false;
@@ -305,6 +329,9 @@ bool Search::pick_ord_horn_split(Frame& frame) {
   std::stable_sort(frame.pieces.begin(), frame.pieces.end(), [&](Relation a, Relation b) {
     return alg_.composition_weight(a, pair) > alg_.composition_weight(b, pair);
   });
+  const Relation phase = phase_[static_cast<std::size_t>(frame.i) * n + static_cast<std::size_t>(frame.j)];
+  std::stable_sort(frame.pieces.begin(), frame.pieces.end(),
+                   [&](Relation a, Relation b) { return (a & phase).size() > (b & phase).size(); });
   return true;
 }
 
@@ -392,19 +419,24 @@ SolveResult Search::run() {
   }
   result.stats.split_edges = candidates_.size();
   result.stats.scope_edges = pc_.scope_edges();
+  phase_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), Relation{});
   if (!candidates_.empty() && options_.local_search) {
-    // Min-conflicts over the input's pairs (with their closed labels; the
-    // closure's fill edges are implied and would only slow each move). It
-    // gets a budget now and more at every restart: cheap for networks with
-    // room to spare, and it can only ever find solutions.
+    // Min-conflicts with breakout weights over every pair the closure
+    // constrains: the input's pairs with their closed labels and the
+    // implied relations of the closure (fill edges in a chordal scope). The
+    // implied ones make each move dearer but guide it far better on tight
+    // networks (A(500, 9.5, 6.5): 8 of 10 found within 2M moves, against 4
+    // over the input's pairs alone). It gets a budget now and more at every
+    // restart, and it can only ever find solutions.
     guide_ = make_network(net_.sorts, net_.name);
-    for (int i = 0; i < input_.size(); ++i) {
-      for (int j = i + 1; j < input_.size(); ++j) {
-        if (input_.at(i, j) != Relation::universal(input_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
+    for (int i = 0; i < net_.size(); ++i) {
+      for (int j = i + 1; j < net_.size(); ++j) {
+        if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
       }
     }
     local_ = std::make_unique<LocalSearch>(guide_);
     if (try_local_search(4 * local_->pairs(), 0.0, result)) return finish(SolveStatus::Consistent);
+    phases_from_local_search();
   }
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
@@ -444,7 +476,11 @@ SolveResult Search::run() {
       ++result.stats.nodes;
       if (tracer_ != nullptr) tracer_->branch(piece);
       const PcOutcome outcome = pc_.restrict(top.i, top.j, piece);
-      if (outcome.consistent) break;
+      if (outcome.consistent) {
+        phase_[static_cast<std::size_t>(top.i) * static_cast<std::size_t>(net_.size()) + static_cast<std::size_t>(top.j)] =
+            piece;
+        break;
+      }
       ++result.stats.backtracks;
       learn_conflict(outcome);
       conflicts_[static_cast<std::size_t>(outcome.empty_i)] += 1.0;
@@ -460,8 +496,10 @@ SolveResult Search::run() {
         if (local_) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
           const double allowed = kLocalShare * elapsed - local_seconds_;
-          if (allowed > 0.0 && try_local_search(~std::uint64_t{0}, allowed, result)) {
-            return finish(SolveStatus::Consistent);
+          if (allowed > 0.0) {
+            if (try_local_search(~std::uint64_t{0}, allowed, result)) return finish(SolveStatus::Consistent);
+            // The next descent heads for where the local search now is.
+            phases_from_local_search();
           }
         }
         break;

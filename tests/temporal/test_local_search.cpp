@@ -5,6 +5,7 @@
 
 #include "coba/temporal/generate.hpp"
 #include "coba/temporal/local_search.hpp"
+#include "coba/temporal/path_consistency.hpp"
 #include "coba/temporal/random.hpp"
 #include "coba/temporal/solve.hpp"
 
@@ -56,6 +57,45 @@ TEST(LocalSearch, RealisesPlantedMixedNetworks) {
   }
 }
 
+// What solve() hands the local search: every pair the chordal closure
+// constrains, with its closed label.
+Network closed_guide(const Network& input) {
+  Network closed = input;
+  PathConsistency pc(closed, nullptr, PcScope::Chordal);
+  if (!pc.close().consistent) return {};
+  Network guide = make_network(input.sorts, input.name);
+  for (int i = 0; i < input.size(); ++i) {
+    for (int j = i + 1; j < input.size(); ++j) {
+      if (closed.at(i, j) != Relation::universal(closed.pair(i, j))) assign(guide, i, j, closed.at(i, j));
+    }
+  }
+  return guide;
+}
+
+TEST(LocalSearch, BreakoutWeightsRealiseTightNetworksPlainMinConflictsDoesNot) {
+  // A(120, 9.5, 6.5) at the phase transition; seeds 2 and 4 are consistent.
+  // With breakout weights both are realised within the budget (about 77k and
+  // 14k moves with seed 1); plain min-conflicts circles in local minima.
+  constexpr std::uint64_t kBudget = 100'000;
+  int found_with = 0, found_without = 0;
+  for (const std::uint64_t seed : {2U, 4U}) {
+    const Network input = random_network({120, 9.5, 6.5, seed}, "tight");
+    const Network guide = closed_guide(input);
+    ASSERT_EQ(guide.size(), input.size()) << "seed " << seed << ": the closure refuted it";
+    LocalSearch with(guide, 1, 0.05, true), without(guide, 1, 0.05, false);
+    if (with.run(kBudget)) {
+      ++found_with;
+      EXPECT_TRUE(satisfies(input, with.solution())) << "seed " << seed;
+    }
+    if (without.run(kBudget)) {
+      ++found_without;
+      EXPECT_TRUE(satisfies(input, without.solution())) << "seed " << seed;
+    }
+  }
+  EXPECT_EQ(found_with, 2);
+  EXPECT_LT(found_without, found_with);
+}
+
 TEST(LocalSearch, NeverClaimsAnInconsistentNetwork) {
   Network cycle = make_interval_network(4, "cycle");
   for (int i = 0; i < 4; ++i) assign(cycle, i, (i + 1) % 4, Relation::basic(allen::kBefore) | Relation::basic(allen::kMeets));
@@ -94,16 +134,23 @@ RC_GTEST_PROP(LocalSearchProperty, FoundMeansSatisfied, ()) {
 }
 
 TEST(Solve, LocalSearchOnAndOffGiveTheSameAnswers) {
+  int by_local_search = 0;  // planted networks this size are the local search's (its first budget)
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Network net = seed % 2 == 0 ? planted_network({60, 9.5, 6.5, seed}, "p") : random_network({40, 9.5, 6.5, seed}, "a");
     SolveOptions off;
     off.local_search = false;
     const SolveResult with = solve(net), without = solve(net, off);
     ASSERT_EQ(with.status, without.status) << "seed " << seed;
+    ASSERT_FALSE(without.stats.found_by_local_search) << "seed " << seed;
+    if (with.stats.found_by_local_search) {
+      ++by_local_search;
+      ASSERT_EQ(with.status, SolveStatus::Consistent) << "seed " << seed;
+    }
     if (with.status == SolveStatus::Consistent) {
       ASSERT_TRUE(satisfies(net, with.endpoints));
     }
   }
+  EXPECT_GT(by_local_search, 0);
 }
 
 }  // namespace

@@ -15,12 +15,15 @@ namespace coba::temporal {
 
 /// Min-conflicts over endpoint orders: repeatedly takes a violated pair and
 /// re-places one endpoint of one of its variables (at, just before or just
-/// after a neighbour's endpoint) where the fewest of its constraints break,
-/// with a little random walk. run() continues where the last call stopped.
+/// after a neighbour's endpoint) where the least weight of its constraints
+/// breaks, with a little random walk. With `breakout`, every constraint
+/// weighs 1 at first and a violated one gains 1 whenever its variable has no
+/// improving move (Morris's breakout method); without, each weighs 1 always.
+/// run() continues where the last call stopped (weights included).
 class LocalSearch {
  public:
   /// Works on the non-universal relations of `net` (which must outlive it).
-  explicit LocalSearch(const Network& net, std::uint64_t seed = 1, double noise = 0.05);
+  explicit LocalSearch(const Network& net, std::uint64_t seed = 1, double noise = 0.05, bool breakout = true);
   ~LocalSearch();
   LocalSearch(const LocalSearch&) = delete;
   LocalSearch& operator=(const LocalSearch&) = delete;

@@ -50,6 +50,7 @@ struct SolveStats {
   std::uint64_t scope_edges = 0;   ///< edges of the chordal completion searched over
   std::uint64_t widenings = 0;     ///< times the search fell back to the complete graph
   std::uint64_t local_search_moves = 0;
+  bool found_by_local_search = false;  ///< Consistent, and the local search (not the tree search) realised it
   std::uint64_t split_edges = 0;   ///< edges not ORD-Horn after the first closure
   std::uint64_t realisation_attempts = 0;
   std::uint64_t basic_splits = 0;  ///< edges split into basics during realisation
