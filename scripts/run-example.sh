@@ -4,7 +4,8 @@
 # check the instance, clear the auction exactly with a certificate, verify
 # the allocation and the certificate independently, clear it with CoBA's
 # polynomial heuristic and verify that too, draw it, repair a broken
-# schedule, and run a small gap study of the heuristics against the optimum.
+# schedule, run a small gap study of the heuristics against the optimum,
+# and four short runs of the disaster-response simulation (Table 1).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -25,4 +26,5 @@ echo; echo "== coba verify on an allocation broken on purpose (exit 1 expected)"
 run repair "$site/instance.json" "$site/bad-times.json" -o "$out/disaster.repaired.json"
 run verify "$site/instance.json" "$out/disaster.repaired.json"
 run gap --count 200 --seed 1 --csv "$out/gap.csv" --plot "$out/gap.svg"
+run sim --config "$root/data/paper/table1.json" --steps 20000 --runs 4
 echo; echo "outputs in $out (the Gantt chart: $out/disaster.svg; the gap plot: $out/gap.svg)"

@@ -25,7 +25,7 @@ packages=(
   coinor-libcbc-dev coinor-libclp-dev coinor-libcgl-dev coinor-libosi-dev coinor-libcoinutils-dev
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  hyperfine python3-jsonschema
+  hyperfine python3-jsonschema gnuplot-nox
   clang libclang-rt-14-dev
 )
 

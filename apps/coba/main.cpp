@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   coba::apps::add_solve_commands(app, exit_code);
   coba::apps::add_verify_commands(app, exit_code);
   coba::apps::add_repair_commands(app, exit_code);
+  coba::apps::add_sim_commands(app, exit_code);
+  coba::apps::add_sweep_commands(app, exit_code);
   coba::apps::add_allocate_commands(app, exit_code);
   coba::apps::add_gap_commands(app, exit_code);
   try {

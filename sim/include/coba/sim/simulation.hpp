@@ -1,0 +1,42 @@
+// One run of the simulation, and many runs in parallel (one seed each).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coba/sim/config.hpp"
+#include "coba/sim/coordination.hpp"
+#include "coba/sim/trace.hpp"
+#include "coba/sim/world.hpp"
+
+namespace coba::sim {
+
+/// Invariants: steps >= 0.
+struct RunOptions {
+  std::uint64_t seed = 1;
+  std::int64_t steps = 100000;
+  bool trace = false;  ///< record every event (RunResult::trace)
+};
+
+/// The outcome of one run. Invariant: stats.nct + stats.nft <= stats.sites_issued.
+struct RunResult {
+  std::uint64_t seed = 0;
+  WorldStats stats;
+  CoordinationStats coordination;
+  Trace trace;
+};
+
+/// The `name: value` lines of a run's statistics, in a fixed order.
+[[nodiscard]] std::vector<std::pair<std::string, double>> stat_items(const RunResult& result);
+
+/// Runs the world and the coordination of config.approach for
+/// `options.steps` steps. Requires validate(config) empty.
+[[nodiscard]] RunResult run_simulation(const SimConfig& config, const RunOptions& options);
+
+/// Runs one simulation per seed on up to `jobs` threads (0: one per core);
+/// results in the order of `seeds`, each identical to its run_simulation.
+[[nodiscard]] std::vector<RunResult> run_many(const SimConfig& config, const std::vector<std::uint64_t>& seeds, std::int64_t steps,
+                                              unsigned jobs);
+
+}  // namespace coba::sim

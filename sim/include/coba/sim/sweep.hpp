@@ -1,0 +1,96 @@
+// The experiments of the paper's §5.1 (Figures 5-9): one parameter varied
+// over a figure's axis while Table 1 fixes the rest, every point run R times
+// per approach with seeds seed, seed+1, ... (the same seeds at every point and
+// for every approach: the sites of a run do not depend on the team, so the
+// approaches are compared on the same arrivals). docs/reproduction.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coba/sim/config.hpp"
+
+namespace coba::sim {
+
+/// One point of a figure's axis. Invariants: validate(config) empty;
+/// config.approach is irrelevant (each approach of the figure runs it).
+struct SweepPoint {
+  std::string label;  ///< as the axis shows it: "20", "8/8/4", ...
+  double x = 0.0;     ///< the varied value (the point's index for compositions)
+  double social_entropy = 0.0;  ///< eqs. 11-12 of the point's team
+  SimConfig config;
+};
+
+/// A figure: what it varies and which approaches it compares.
+/// Invariants: points non-empty with distinct labels; approaches non-empty.
+struct Figure {
+  int number = 0;
+  std::string parameter;  ///< the axis: "n_r", "lambda", "mu2", "composition", "mu1"
+  std::string title;
+  std::vector<SweepPoint> points;
+  std::vector<Approach> approaches;
+};
+
+/// The figures `coba sweep` knows.
+inline constexpr std::array<int, 5> kFigureNumbers = {5, 6, 7, 8, 9};
+
+/// Figure 5 (n_r in equal thirds), 6 (λ), 7 (μ₂), 8 (Table 2's compositions),
+/// 9 (μ₁, CoBA only), each point `base` with the one parameter changed.
+/// nullopt for another number. Requires validate(base) empty.
+[[nodiscard]] std::optional<Figure> make_figure(int number, const SimConfig& base);
+
+/// One run of a sweep: a point, a run index (seed = base seed + run) and an approach.
+struct SweepRun {
+  std::size_t point = 0;
+  int run = 0;
+  Approach approach = Approach::Coba;
+};
+
+/// The numbers a sweep keeps of a run.
+struct SweepRunResult {
+  std::int64_t nct = 0;
+  std::int64_t nft = 0;
+  std::int64_t sites_issued = 0;
+  std::int64_t sites_discovered = 0;
+  std::int64_t auctions_candidate_absent = 0;
+  std::int64_t indirect_awards = 0;
+  double mean_subnetworks = 0.0;
+  friend bool operator==(const SweepRunResult&, const SweepRunResult&) = default;
+};
+
+/// Runs `run` of `figure` for `steps` steps from base seed `seed`.
+[[nodiscard]] SweepRunResult run_sweep_point(const Figure& figure, const SweepRun& run, std::int64_t steps, std::uint64_t seed);
+
+/// Every run of a figure, point-major, then approach, then run index.
+[[nodiscard]] std::vector<SweepRun> sweep_runs(const Figure& figure, int runs);
+
+/// A stable fingerprint (FNV-1a, 64 bits, hex) of everything that decides a
+/// run's result: the point's config (write_config), the approach, the steps
+/// and the seed. A stored result with another fingerprint is stale.
+[[nodiscard]] std::string run_fingerprint(const Figure& figure, const SweepRun& run, std::int64_t steps, std::uint64_t seed);
+
+/// Mean, sample standard deviation and the half-width of the 95 % confidence
+/// interval of the mean (Student's t with n − 1 degrees of freedom).
+/// Invariants: n >= 0; stddev and ci95 are 0 when n < 2.
+struct Summary {
+  int n = 0;
+  double mean = 0.0;
+  double stddev = 0.0;
+  double ci95 = 0.0;
+};
+[[nodiscard]] Summary summarize(std::span<const double> values);
+
+/// The two-sided 97.5 % quantile of Student's t with `dof` >= 1 degrees of freedom.
+[[nodiscard]] double student_t975(int dof);
+
+/// Calls work(k) for k = 0..count-1 on up to `jobs` threads (0: one per
+/// core), each k exactly once; the calling thread works too. `work` must be
+/// safe to call concurrently for different k.
+void parallel_for(std::size_t count, unsigned jobs, const std::function<void(std::size_t)>& work);
+
+}  // namespace coba::sim

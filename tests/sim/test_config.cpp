@@ -1,0 +1,108 @@
+// sim/config: Table 1's defaults, the JSON format, errors that name the file
+// and the JSON path.
+#include <gtest/gtest.h>
+
+#include "coba/sim/config.hpp"
+
+namespace coba::sim {
+namespace {
+
+const std::string kTable1 = std::string(COBA_SOURCE_DIR) + "/data/paper/table1.json";
+
+std::string first_error(const std::string& text) {
+  const ConfigRead r = parse_config(text, "cfg.json");
+  EXPECT_FALSE(r.ok());
+  return r.describe();
+}
+
+TEST(SimConfig, Table1FileHoldsTheDefaults) {
+  const ConfigRead r = read_config_file(kTable1);
+  ASSERT_TRUE(r.ok()) << r.describe();
+  const SimConfig defaults;
+  EXPECT_EQ(write_config(r.config), write_config(defaults));
+  // Table 1 itself.
+  EXPECT_EQ(r.config.robot_count(), 20);
+  EXPECT_EQ(r.config.types[0].count, 8);
+  EXPECT_EQ(r.config.types[1].count, 8);
+  EXPECT_EQ(r.config.types[2].count, 4);
+  EXPECT_EQ(r.config.arrivals.lambda, 8.0);
+  EXPECT_EQ(r.config.acquaintance.mu1, 300.0);
+  EXPECT_EQ(r.config.acquaintance.sigma1, 20.0);
+  EXPECT_EQ(r.config.comm.mu2, 120.0);
+  EXPECT_EQ(r.config.comm.sigma2_squared, 10.0);
+  EXPECT_EQ(r.config.width, 400.0);
+  EXPECT_EQ(r.config.steps, 100000);
+}
+
+TEST(SimConfig, WrittenConfigReadsBackTheSame) {
+  SimConfig c;
+  c.types[2].count = 16;
+  c.comm.mu2 = 87.25;
+  c.site.push = {1.5, 2.5};
+  c.seed = 18446744073709551615ULL;
+  c.approach = Approach::Cobos;
+  const ConfigRead r = parse_config(write_config(c), "mem");
+  ASSERT_TRUE(r.ok()) << r.describe();
+  EXPECT_EQ(write_config(r.config), write_config(c));
+  EXPECT_EQ(r.config.seed, c.seed);
+}
+
+TEST(SimConfig, MembersAreOptional) {
+  const ConfigRead r = parse_config(R"({"format": "coba-sim-config 1", "arrivals": {"lambda": 4}})", "mem");
+  ASSERT_TRUE(r.ok()) << r.describe();
+  EXPECT_EQ(r.config.arrivals.lambda, 4.0);
+  EXPECT_EQ(r.config.arrivals.period, SimConfig{}.arrivals.period);
+  EXPECT_EQ(r.config.robot_count(), 20);
+}
+
+TEST(SimConfig, ShapeErrorsNameTheJsonPath) {
+  EXPECT_EQ(first_error(R"({"arena": {}})"), "cfg.json: at /: missing member \"format\" (\"coba-sim-config 1\")");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 2"})"), "cfg.json: at /format: expected \"coba-sim-config 1\"");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "robot_types": {"TYPE2": {"speed": "fast"}}})"),
+            "cfg.json: at /robot_types/TYPE2/speed: expected a number, found a string");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "robot_types": {"TYPE4": {}}})"),
+            "cfg.json: at /robot_types/TYPE4: unknown member \"TYPE4\" (expected one of: TYPE1, TYPE2, TYPE3, meta)");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"durations": {"find": [1]}}})"),
+            "cfg.json: at /site/durations/find: expected a range [min, max]");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "run": {"steps": 1.5}})"),
+            "cfg.json: at /run/steps: expected an integer, found a number");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "run": {"seed": -1}})"),
+            "cfg.json: at /run/seed: expected a non-negative integer, found a number");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "robot_types": {"TYPE1": {"count": -2}}})"),
+            "cfg.json: at /robot_types/TYPE1/count: expected an integer in [0, 100000]");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "run": {"approach": "auction"}})"),
+            "cfg.json: at /run/approach: expected \"coba\", \"traderbots\" or \"cobos\"");
+  EXPECT_EQ(first_error("[1, 2]"), "cfg.json: at /: expected an object, found an array");
+}
+
+TEST(SimConfig, SyntaxErrorsNameTheLine) {
+  const ConfigRead r = parse_config("{\n  \"format\": \"coba-sim-config 1\",\n  \"arena\": {\"width\": }\n}", "cfg.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.line, 3);
+  EXPECT_NE(r.describe().find("cfg.json:3: malformed JSON"), std::string::npos) << r.describe();
+}
+
+TEST(SimConfig, ValuesOutOfRangeAreAllReportedWithTheirPaths) {
+  const ConfigRead r = parse_config(R"({"format": "coba-sim-config 1",
+    "communication": {"sigma2_squared": 0},
+    "acquaintance": {"tau": 1},
+    "robot_types": {"TYPE1": {"count": 0}, "TYPE2": {"count": 0}, "TYPE3": {"count": 0, "speed": -1}},
+    "site": {"durations": {"push": [5, 4]}}})",
+                                    "cfg.json");
+  ASSERT_TRUE(r.error.message.empty());
+  EXPECT_EQ(r.describe(),
+            "cfg.json: at /robot_types/TYPE3/speed: must be > 0\n"
+            "cfg.json: at /robot_types: the team needs at least one robot\n"
+            "cfg.json: at /communication/sigma2_squared: must be > 0\n"
+            "cfg.json: at /acquaintance/tau: must lie in (0, 1)\n"
+            "cfg.json: at /site/durations/push/1: must be >= the minimum");
+}
+
+TEST(SimConfig, MissingFileIsAnInputError) {
+  const ConfigRead r = read_config_file("/nonexistent/sim.json");
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.describe(), "/nonexistent/sim.json: cannot open file");
+}
+
+}  // namespace
+}  // namespace coba::sim

@@ -1,0 +1,122 @@
+// `coba sweep` as a user runs it: the CSV's columns and rows, resuming after
+// part of the results is lost (only the missing runs are computed, the numbers
+// are the same), stale results recomputed, bad options exit 2.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/run_command.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using coba::testing::CommandRun;
+
+CommandRun sweep(const std::string& args) {
+  return coba::testing::run_command(std::string(COBA_EXE) + " sweep " + args, coba::testing::Stderr::Separate);
+}
+
+fs::path fresh(const std::string& name) {
+  const auto dir = fs::path(COBA_BINARY_DIR) / "sweep-cli-test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool contains(const std::string& text, const std::string& needle) { return text.find(needle) != std::string::npos; }
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+const std::string kTiny = " --runs 2 --steps 3000 --jobs 2 --no-plot --out ";
+
+TEST(SweepCli, WritesOneCsvRowPerPointAndApproach) {
+  const fs::path dir = fresh("rows");
+  const CommandRun r = sweep("--figure 8,9" + kTiny + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.output, "runs_total: 58\n")) << r.output;  // 8 points x 3 approaches x 2 + 5 x 1 x 2
+  EXPECT_TRUE(contains(r.output, "runs_computed: 58\n")) << r.output;
+  EXPECT_TRUE(contains(r.err, "58/58 runs")) << r.err;  // the progress bar
+
+  const auto rows = lines(slurp(dir / "fig8.csv"));
+  ASSERT_EQ(rows.size(), 1U + 8U * 3U);
+  EXPECT_EQ(rows[0],
+            "figure,parameter,point,label,x,social_entropy,approach,runs,nct_mean,nct_stddev,nct_ci95,nft_mean,nft_stddev,nft_ci95,"
+            "sites_issued_mean,sites_discovered_mean,candidate_absent_mean,indirect_awards_mean,mean_subnetworks_mean");
+  EXPECT_EQ(rows[1].rfind("8,composition,0,9/9/2,0,1.3690,coba,2,", 0), 0U) << rows[1];
+  EXPECT_EQ(rows[2].rfind("8,composition,0,9/9/2,0,1.3690,traderbots,2,", 0), 0U) << rows[2];
+  EXPECT_EQ(rows[24].rfind("8,composition,7,2/2/16,7,0.9219,cobos,2,", 0), 0U) << rows[24];
+  const auto rows9 = lines(slurp(dir / "fig9.csv"));
+  ASSERT_EQ(rows9.size(), 1U + 5U);  // CoBA only
+  EXPECT_EQ(rows9[3].rfind("9,mu1,2,300,300,", 0), 0U) << rows9[3];
+  EXPECT_TRUE(fs::exists(dir / "fig8.gp"));
+  EXPECT_FALSE(fs::exists(dir / "fig8.png"));  // --no-plot
+}
+
+TEST(SweepCli, ResumesOnlyWhatIsMissingWithTheSameNumbers) {
+  const fs::path dir = fresh("resume");
+  ASSERT_EQ(sweep("--figure 8" + kTiny + dir.string()).code, 0);
+  const std::string first = slurp(dir / "fig8.csv");
+  // Lose five results, as an interrupted sweep would never have written them.
+  int removed = 0;
+  for (const auto& e : fs::directory_iterator(dir / "fig8" / "runs")) {
+    if (removed == 5) break;
+    fs::remove(e.path());
+    ++removed;
+  }
+  fs::remove(dir / "fig8.csv");
+  const CommandRun again = sweep("--figure 8" + kTiny + dir.string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(contains(again.output, "runs_reused: 43\n")) << again.output;
+  EXPECT_TRUE(contains(again.output, "runs_computed: 5\n")) << again.output;
+  EXPECT_EQ(slurp(dir / "fig8.csv"), first);
+
+  // Results of another run length are stale: all computed again.
+  const CommandRun other = sweep("--figure 8 --runs 2 --steps 3001 --jobs 2 --no-plot --out " + dir.string());
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_TRUE(contains(other.output, "runs_reused: 0\n")) << other.output;
+}
+
+TEST(SweepCli, DrawsThePngWithGnuplot) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed (scripts/setup.sh installs it)";
+  const fs::path dir = fresh("png");
+  const CommandRun r = sweep("--figure 9 --runs 2 --steps 300 --jobs 2 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.output;
+  const std::string png = slurp(dir / "fig9.png");
+  ASSERT_GT(png.size(), 1000U);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(dir / "fig9.png.part"));
+}
+
+TEST(SweepCli, BadOptionsExitTwoWithAMessage) {
+  const fs::path dir = fresh("bad");
+  const CommandRun four = sweep("--figure 4 --out " + dir.string());
+  EXPECT_EQ(four.code, 2);
+  EXPECT_TRUE(contains(four.err, "--figure: expected 5, 6, 7, 8 or 9, not 4")) << four.err;
+  EXPECT_EQ(sweep("--out " + dir.string()).code, 2);  // --figure is required
+  const CommandRun zero = sweep("--figure 5 --runs 0 --out " + dir.string());
+  EXPECT_EQ(zero.code, 2);
+  EXPECT_TRUE(contains(zero.err, "--runs")) << zero.err;
+  EXPECT_EQ(sweep("--figure 5 --steps -3 --out " + dir.string()).code, 2);
+  const fs::path bad = dir / "bad.json";
+  std::ofstream(bad) << R"({"format": "coba-sim-config 1", "arrivals": {"lambda": -1}})";
+  const CommandRun config = sweep("--figure 6 --config " + bad.string() + " --out " + dir.string());
+  EXPECT_EQ(config.code, 2);
+  EXPECT_TRUE(contains(config.err, "bad.json: at /arrivals/lambda")) << config.err;
+}
+
+}  // namespace
