@@ -47,7 +47,11 @@ bool leaf_of(const std::string& id, Leaf& out) {
 }  // namespace
 
 Coordinator::Coordinator(const SimConfig& config, Approach approach, std::uint64_t seed, int robots)
-    : config_(config), approach_(approach), acquaintances_(robots, params_of(config.acquaintance)), queues_(static_cast<std::size_t>(robots)) {
+    : config_(config),
+      approach_(approach),
+      acquaintances_(robots, params_of(config.acquaintance)),
+      queues_(static_cast<std::size_t>(robots)),
+      outboxes_(static_cast<std::size_t>(robots)) {
   for (int r = 0; r < robots; ++r) message_rng_.push_back(make_stream(seed, Stream::Messages, static_cast<std::uint64_t>(r)));
 }
 
@@ -72,13 +76,17 @@ void Coordinator::step(World& world, Trace& trace) {
     }
   }
   for (const int s : world.discovered_now()) {
-    sites_[static_cast<std::size_t>(s)] = {true, world.now(), {}};
+    sites_[static_cast<std::size_t>(s)] = {.tracked = true, .next_auction = world.now(), .tasks = {}, .reported_done = {}};
   }
   for (std::size_t s = 0; s < sites_.size(); ++s) {
     SiteState& st = sites_[s];
     if (st.tracked && st.tasks.empty() && st.next_auction <= world.now()) auction(world, static_cast<int>(s), trace);
   }
   execute(world, trace);
+  // Reports and reassignments first: what they deliver queues notifications,
+  // which are then tried within the same step (messages have no latency).
+  try_outboxes(world, {MessageKind::Report, MessageKind::Reassign}, trace);
+  try_outboxes(world, {MessageKind::Notify}, trace);
 }
 
 int exchange_on_changes(heuristic::AcquaintanceNetwork& network, const Topology& before, const Topology& after,
@@ -106,18 +114,7 @@ void Coordinator::meet(const World& world) {
                                          static_cast<double>(world.now()));
 }
 
-void Coordinator::auction(World& world, int s, Trace& trace) {
-  const Site& site = world.sites()[static_cast<std::size_t>(s)];
-  SiteState& st = sites_[static_cast<std::size_t>(s)];
-  const int a = site.finder;
-  const double now = static_cast<double>(world.now());
-  ++stats_.auctions;
-  st.next_auction = world.now() + config_.coordination.reauction_interval;
-  if (!acquaintances_.advance(now).ok()) throw std::logic_error("acquaintance network: time went backwards");
-
-  // Who takes part: the auctioneer; idle members of its sub-network whose
-  // bid reached it (the call out and the bid back, two messages); for CoBA
-  // also idle robots elsewhere, reachable only through a relay's acquaintance.
+std::vector<int> Coordinator::participants(const World& world, int a) {
   const Topology& topo = world.topology();
   std::vector<int> included{a};
   for (const int m : topo.members_of(a)) {
@@ -130,10 +127,14 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
       if (!topo.same_subnetwork(a, r) && queues_[static_cast<std::size_t>(r)].empty()) included.push_back(r);
     }
   }
-  trace.add({.step = world.now(), .kind = EventKind::AuctionOpened, .site = s, .robot = a, .value = static_cast<double>(included.size())});
+  return included;
+}
 
+heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const std::vector<int>& included, model::TaskTree tree,
+                                              const std::string& name) const {
+  const Topology& topo = world.topology();
   model::Instance inst;
-  inst.name = "site" + std::to_string(s);
+  inst.name = name;
   for (int t = 0; t < kTypeCount; ++t) {
     const RobotTypeConfig& type = config_.types[static_cast<std::size_t>(t)];
     inst.types.push_back({kTypeIds[static_cast<std::size_t>(t)], type.speed, type.work_factor});
@@ -152,7 +153,7 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
       for (Eigen::Index j = 0; j < n; ++j) inst.acquaintance(i, j) = acquaintances_.degree(included[static_cast<std::size_t>(i)], included[static_cast<std::size_t>(j)]);
     }
   }
-  inst.tree = site_task_tree(site, now);
+  inst.tree = std::move(tree);
   inst.auction.auctioneer = robot_id(a);
   model::CostModelOptions cost;
   cost.indirect_bids = approach_ == Approach::Coba;
@@ -164,7 +165,61 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
   const model::IndexedInstance ix = model::index_instance(inst);
   heuristic::AllocateOptions options;
   options.direct_only = approach_ != Approach::Coba;
-  const heuristic::HeuristicResult result = heuristic::allocate(ix, method_of(approach_), options);
+  return heuristic::allocate(ix, method_of(approach_), options);
+}
+
+bool Coordinator::make_task(const World& world, int s, int a, const model::Award& award, Trace& trace, Made& out) {
+  const Site& site = world.sites()[static_cast<std::size_t>(s)];
+  Leaf leaf{};
+  if (!leaf_of(award.node, leaf)) throw std::logic_error("award on inner node " + award.node);  // no inner bids are made
+  const int winner = award.winner == model::WinnerKind::Reserve ? a : std::stoi(award.robot.substr(1));
+  const int executor = award.winner == model::WinnerKind::Indirect ? std::stoi(award.executor.substr(1)) : winner;
+  if (award.winner != model::WinnerKind::Reserve && !send(world, a, winner)) {
+    ++stats_.awards_lost;
+    trace.add({.step = world.now(), .kind = EventKind::AwardLost, .site = s, .robot = winner, .value = static_cast<double>(leaf)});
+    return false;
+  }
+  Task& t = out.task;
+  t.site = s;
+  t.leaf = leaf;
+  t.executor = executor;
+  t.relay = award.winner == model::WinnerKind::Indirect ? winner : -1;
+  t.phase = t.relay >= 0 ? TaskPhase::Relaying : TaskPhase::Travelling;
+  t.planned_start = static_cast<double>(world.now()) + award.start;
+  t.duration = site.duration[static_cast<std::size_t>(leaf)] *
+               config_.types[static_cast<std::size_t>(world.robots()[static_cast<std::size_t>(executor)].type)].work_factor;
+  t.work_left = t.duration;
+  t.assigned_at = world.now();
+  out.record = {world.now(), s, a, award.winner, winner, executor,
+                award.winner == model::WinnerKind::Indirect ? acquaintances_.degree(winner, executor) : 0.0, false};
+  return true;
+}
+
+int Coordinator::enqueue(World& world, const Task& t, Trace& trace) {
+  const int holder = t.relay >= 0 ? t.relay : t.executor;
+  const int id = static_cast<int>(tasks_.size());
+  tasks_.push_back(t);
+  queues_[static_cast<std::size_t>(holder)].push_back(id);
+  sync(world, holder);
+  trace.add({.step = world.now(), .kind = EventKind::Awarded, .site = t.site, .robot = holder, .other = t.executor,
+             .value = static_cast<double>(t.leaf)});
+  ++stats_.awards;
+  stats_.indirect_awards += t.relay >= 0 ? 1 : 0;
+  return id;
+}
+
+void Coordinator::auction(World& world, int s, Trace& trace) {
+  const Site& site = world.sites()[static_cast<std::size_t>(s)];
+  SiteState& st = sites_[static_cast<std::size_t>(s)];
+  const int a = site.finder;
+  const double now = static_cast<double>(world.now());
+  ++stats_.auctions;
+  st.next_auction = world.now() + config_.coordination.reauction_interval;
+  if (!acquaintances_.advance(now).ok()) throw std::logic_error("acquaintance network: time went backwards");
+
+  const std::vector<int> included = participants(world, a);
+  trace.add({.step = world.now(), .kind = EventKind::AuctionOpened, .site = s, .robot = a, .value = static_cast<double>(included.size())});
+  const heuristic::HeuristicResult result = clear(world, a, included, site_task_tree(site, now), "site" + std::to_string(s));
   if (result.status != heuristic::AllocationStatus::Allocated) {
     ++(result.reason == heuristic::FailureReason::CandidateAbsent ? stats_.auctions_candidate_absent : stats_.auctions_failed_other);
     trace.add({.step = world.now(), .kind = EventKind::AuctionFailed, .site = s, .robot = a});
@@ -174,64 +229,186 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
 
   // Send every award; all must arrive, or the round is void and the site is
   // auctioned again next step (simplified: no partial awards).
-  std::vector<Task> made;
-  std::vector<AwardRecord> records;
+  std::vector<Made> made;
   bool lost = false;
   for (const model::Award& award : result.allocation.awards) {
-    Leaf leaf{};
-    if (!leaf_of(award.node, leaf)) throw std::logic_error("award on inner node " + award.node);  // no inner bids are made
-    const int winner = award.winner == model::WinnerKind::Reserve ? a : std::stoi(award.robot.substr(1));
-    const int executor = award.winner == model::WinnerKind::Indirect ? std::stoi(award.executor.substr(1)) : winner;
-    if (award.winner != model::WinnerKind::Reserve && !send(world, a, winner)) {
+    Made m;
+    if (make_task(world, s, a, award, trace, m)) {
+      made.push_back(m);
+    } else {
       lost = true;
-      ++stats_.awards_lost;
-      trace.add({.step = world.now(), .kind = EventKind::AwardLost, .site = s, .robot = winner, .value = static_cast<double>(leaf)});
-      continue;
     }
-    Task t;
-    t.site = s;
-    t.leaf = leaf;
-    t.executor = executor;
-    t.relay = award.winner == model::WinnerKind::Indirect ? winner : -1;
-    t.phase = t.relay >= 0 ? TaskPhase::Relaying : TaskPhase::Travelling;
-    t.planned_start = now + award.start;
-    t.duration = site.duration[static_cast<std::size_t>(leaf)] *
-                 config_.types[static_cast<std::size_t>(world.robots()[static_cast<std::size_t>(executor)].type)].work_factor;
-    t.work_left = t.duration;
-    t.assigned_at = world.now();
-    made.push_back(t);
-    records.push_back({world.now(), s, a, award.winner, winner, executor,
-                       award.winner == model::WinnerKind::Indirect ? acquaintances_.degree(winner, executor) : 0.0});
   }
   if (lost) {
     st.next_auction = world.now() + 1;
     ++stats_.reauctions;
     return;
   }
+  // Each leaf follows the allocation's leaves of an earlier stage; its
+  // executor learns them with the award.
+  for (Made& m : made) {
+    for (const Made& other : made) {
+      if (stage(other.task.leaf) < stage(m.task.leaf)) m.task.awaits[static_cast<std::size_t>(other.task.leaf)] = true;
+    }
+  }
   // Accepted: each goes into the queue of whoever acts on it now (the relay
   // for an indirect award), in planned order.
-  std::sort(made.begin(), made.end(), [](const Task& x, const Task& y) { return x.planned_start < y.planned_start; });
-  for (const Task& t : made) {
-    const int holder = t.relay >= 0 ? t.relay : t.executor;
-    const int id = static_cast<int>(tasks_.size());
-    tasks_.push_back(t);
-    st.tasks.push_back(id);
-    queues_[static_cast<std::size_t>(holder)].push_back(id);
-    sync(world, holder);
-    trace.add({.step = world.now(), .kind = EventKind::Awarded, .site = s, .robot = t.relay >= 0 ? t.relay : t.executor, .other = t.executor,
-               .value = static_cast<double>(t.leaf)});
+  std::sort(made.begin(), made.end(), [](const Made& x, const Made& y) { return x.task.planned_start < y.task.planned_start; });
+  st.reported_done = {};
+  for (const Made& m : made) {
+    st.tasks.push_back(enqueue(world, m.task, trace));
+    awards_now_.push_back(m.record);
   }
-  stats_.awards += static_cast<std::int64_t>(made.size());
-  for (const AwardRecord& r : records) stats_.indirect_awards += r.kind == model::WinnerKind::Indirect ? 1 : 0;
-  awards_now_.insert(awards_now_.end(), records.begin(), records.end());
 }
 
-bool Coordinator::predecessors_done(const Task& task) const {
-  for (const int other : sites_[static_cast<std::size_t>(task.site)].tasks) {
-    const Task& o = tasks_[static_cast<std::size_t>(other)];
-    if (stage(o.leaf) < stage(task.leaf) && o.phase != TaskPhase::Done) return false;
+bool Coordinator::subcontract(World& world, int rejected, Trace& trace) {
+  const Task old = tasks_[static_cast<std::size_t>(rejected)];  // a copy: enqueue() grows tasks_
+  const Site& site = world.sites()[static_cast<std::size_t>(old.site)];
+  SiteState& st = sites_[static_cast<std::size_t>(old.site)];
+  const int relay = old.relay;
+  const double now = static_cast<double>(world.now());
+  ++stats_.subcontracts;
+  const auto failed = [&] {
+    trace.add({.step = world.now(), .kind = EventKind::SubcontractFailed, .site = old.site, .robot = relay, .value = static_cast<double>(old.leaf)});
+    return false;
+  };
+  // The leaf's remaining window: from now until the site's deadline less the
+  // planned work of the later stages (the longest leaf of each).
+  double later = 0.0;
+  for (int k = stage(old.leaf) + 1; k <= stage(Leaf::Transport); ++k) {
+    double longest = 0.0;
+    for (const int id : st.tasks) {
+      const Task& o = tasks_[static_cast<std::size_t>(id)];
+      if (stage(o.leaf) == k) longest = std::max(longest, o.duration);
+    }
+    later += longest;
+  }
+  const double latest_end = site.deadline - now - later;
+  if (latest_end <= 0.0) return failed();
+  if (!acquaintances_.advance(now).ok()) throw std::logic_error("acquaintance network: time went backwards");
+
+  // The same auction as a site's, on a tree of that one leaf, by the relay.
+  model::TaskTree full = site_task_tree(site, now);
+  const auto node = std::find_if(full.nodes.begin(), full.nodes.end(), [&](const model::TaskNode& n) { return n.id == to_string(old.leaf); });
+  if (node == full.nodes.end()) throw std::logic_error("site tree without leaf " + std::string(to_string(old.leaf)));
+  model::TaskTree tree;
+  tree.root = node->id;
+  tree.nodes = {*node};
+  tree.nodes[0].window.release = 0.0;
+  tree.nodes[0].window.deadline = latest_end;
+  const std::vector<int> included = participants(world, relay);
+  trace.add({.step = world.now(), .kind = EventKind::SubcontractOpened, .site = old.site, .robot = relay,
+             .value = static_cast<double>(included.size())});
+  const heuristic::HeuristicResult result =
+      clear(world, relay, included, std::move(tree), "site" + std::to_string(old.site) + "-" + to_string(old.leaf));
+  Made m;
+  if (result.status != heuristic::AllocationStatus::Allocated || result.allocation.awards.size() != 1 ||
+      !make_task(world, old.site, relay, result.allocation.awards[0], trace, m)) {
+    return failed();
+  }
+  ++stats_.subcontracts_allocated;
+  Task& gone = tasks_[static_cast<std::size_t>(rejected)];
+  gone.phase = TaskPhase::Abandoned;
+  gone.relay = -1;
+  ++stats_.tasks_abandoned;
+  m.task.awaits = old.awaits;
+  // The manager knows the new executor only once the relay tells it.
+  m.task.manager_knows = relay == site.finder;
+  m.record.subcontract = true;
+  const int id = enqueue(world, m.task, trace);
+  std::replace(st.tasks.begin(), st.tasks.end(), rejected, id);
+  awards_now_.push_back(m.record);
+  if (relay != site.finder) {
+    post(world, {.kind = MessageKind::Reassign, .from = relay, .to = site.finder, .site = old.site, .task = id}, trace);
+  } else {
+    notify_waiting(world, old.site, trace);
   }
   return true;
+}
+
+bool Coordinator::told_all_predecessors(const Task& task) const {
+  for (int l = 0; l < kLeafCount; ++l) {
+    if (task.awaits[static_cast<std::size_t>(l)] && !task.told_done[static_cast<std::size_t>(l)]) return false;
+  }
+  return true;
+}
+
+void Coordinator::post(const World& world, const Message& message, Trace& trace) {
+  if (message.from == message.to) {
+    receive(world, message, trace);
+  } else {
+    outboxes_[static_cast<std::size_t>(message.from)].push_back(message);
+  }
+}
+
+void Coordinator::receive(const World& world, const Message& msg, Trace& trace) {
+  Task& t = tasks_[static_cast<std::size_t>(msg.task)];
+  switch (msg.kind) {
+    case MessageKind::Report:
+      sites_[static_cast<std::size_t>(msg.site)].reported_done[static_cast<std::size_t>(t.leaf)] = true;
+      trace.add({.step = world.now(), .kind = EventKind::Reported, .site = msg.site, .robot = msg.to, .other = msg.from,
+                 .value = static_cast<double>(t.leaf)});
+      notify_waiting(world, msg.site, trace);
+      break;
+    case MessageKind::Reassign:
+      t.manager_knows = true;
+      trace.add({.step = world.now(), .kind = EventKind::Reassigned, .site = msg.site, .robot = msg.to, .other = t.executor,
+                 .value = static_cast<double>(t.leaf)});
+      notify_waiting(world, msg.site, trace);
+      break;
+    case MessageKind::Notify:
+      t.told_done[static_cast<std::size_t>(msg.leaf)] = true;
+      trace.add({.step = world.now(), .kind = EventKind::Notified, .site = msg.site, .robot = msg.to, .other = msg.from,
+                 .value = static_cast<double>(msg.leaf)});
+      break;
+  }
+}
+
+void Coordinator::notify_waiting(const World& world, int s, Trace& trace) {
+  const int manager = world.sites()[static_cast<std::size_t>(s)].finder;
+  const SiteState& st = sites_[static_cast<std::size_t>(s)];
+  for (const int id : st.tasks) {
+    for (int l = 0; l < kLeafCount; ++l) {
+      Task& w = tasks_[static_cast<std::size_t>(id)];  // re-read: post() may act at once, not grow tasks_
+      const auto k = static_cast<std::size_t>(l);
+      if (!w.manager_knows || !w.awaits[k] || !st.reported_done[k] || w.notice_queued[k]) continue;
+      w.notice_queued[k] = true;
+      post(world, {.kind = MessageKind::Notify, .from = manager, .to = w.executor, .site = s, .task = id, .leaf = static_cast<Leaf>(l)}, trace);
+    }
+  }
+}
+
+void Coordinator::try_outboxes(const World& world, const std::vector<MessageKind>& kinds, Trace& trace) {
+  for (std::size_t r = 0; r < outboxes_.size(); ++r) {
+    if (outboxes_[r].empty()) continue;
+    std::vector<Message> pending;
+    pending.swap(outboxes_[r]);  // receive() may post from this robot again
+    std::vector<Message> kept;
+    for (Message& msg : pending) {
+      if (std::find(kinds.begin(), kinds.end(), msg.kind) == kinds.end()) {
+        kept.push_back(msg);
+        continue;
+      }
+      const SiteState& st = sites_[static_cast<std::size_t>(msg.site)];
+      if (!st.tracked || std::find(st.tasks.begin(), st.tasks.end(), msg.task) == st.tasks.end()) {
+        ++stats_.messages_obsolete;  // its site was closed or its allocation replaced
+        continue;
+      }
+      MessageCounts& counts = msg.kind == MessageKind::Report ? stats_.reports
+                              : msg.kind == MessageKind::Notify ? stats_.notifications
+                                                                : stats_.reassignments;
+      ++(msg.tries == 0 ? counts.sent : counts.retries);
+      ++msg.tries;
+      if (send(world, msg.from, msg.to)) {
+        ++counts.delivered;
+        receive(world, msg, trace);
+      } else {
+        kept.push_back(msg);
+      }
+    }
+    kept.insert(kept.end(), outboxes_[r].begin(), outboxes_[r].end());
+    outboxes_[r] = std::move(kept);
+  }
 }
 
 void Coordinator::release(World& world, int s, bool reauction) {
@@ -248,6 +425,7 @@ void Coordinator::release(World& world, int s, bool reauction) {
     }
   }
   st.tasks.clear();
+  st.reported_done = {};
   if (reauction) {
     st.next_auction = world.now() + 1;
     ++stats_.reauctions;
@@ -273,9 +451,12 @@ void Coordinator::execute(World& world, Trace& trace) {
         q.pop_front();
         sync(world, r);
         auto& eq = queues_[static_cast<std::size_t>(t.executor)];
-        if (!eq.empty()) {  // it took other work meanwhile: rejects
+        if (!eq.empty()) {  // it took other work meanwhile: rejects; the relay subcontracts
           ++stats_.relays_rejected;
-          release(world, t.site, true);
+          trace.add({.step = now, .kind = EventKind::AwardRejected, .site = t.site, .robot = t.executor, .other = r,
+                     .value = static_cast<double>(t.leaf)});
+          const int s = t.site;
+          if (!subcontract(world, id, trace)) release(world, s, true);  // t may dangle: tasks_ grew
           break;
         }
         ++stats_.relays_delivered;
@@ -290,7 +471,8 @@ void Coordinator::execute(World& world, Trace& trace) {
         if (world.move_toward(r, site.location[static_cast<std::size_t>(t.leaf)])) t.phase = TaskPhase::Waiting;
         break;
       case TaskPhase::Waiting:
-        if (static_cast<double>(now) < t.planned_start || !predecessors_done(t)) break;
+        // Per-task knowledge: the executor must have been told of every predecessor.
+        if (static_cast<double>(now) < t.planned_start || !told_all_predecessors(t)) break;
         t.phase = TaskPhase::Working;
         trace.add({.step = now, .kind = EventKind::TaskStarted, .site = t.site, .robot = r, .value = static_cast<double>(t.leaf)});
         [[fallthrough]];
@@ -303,9 +485,12 @@ void Coordinator::execute(World& world, Trace& trace) {
         sync(world, r);
         trace.add({.step = now, .kind = EventKind::TaskDone, .site = t.site, .robot = r, .value = static_cast<double>(t.leaf)});
         {
-          SiteState& st = sites_[static_cast<std::size_t>(t.site)];
+          const int s = t.site;
+          post(world, {.kind = MessageKind::Report, .from = r, .to = site.finder, .site = s, .task = id}, trace);
+          // Completion is the physical fact, not the manager's knowledge.
+          SiteState& st = sites_[static_cast<std::size_t>(s)];
           const bool all_done = std::all_of(st.tasks.begin(), st.tasks.end(), [&](int k) { return tasks_[static_cast<std::size_t>(k)].phase == TaskPhase::Done; });
-          if (all_done && world.complete_site(t.site, trace)) {
+          if (all_done && world.complete_site(s, trace)) {
             st.tracked = false;
             st.tasks.clear();
           }

@@ -18,6 +18,12 @@ const char* to_string(EventKind kind) {
     case EventKind::AwardLost: return "award-lost";
     case EventKind::TaskStarted: return "task-started";
     case EventKind::TaskDone: return "task-done";
+    case EventKind::Reported: return "reported";
+    case EventKind::Notified: return "notified";
+    case EventKind::Reassigned: return "reassigned";
+    case EventKind::AwardRejected: return "award-rejected";
+    case EventKind::SubcontractOpened: return "subcontract-opened";
+    case EventKind::SubcontractFailed: return "subcontract-failed";
   }
   return "?";
 }

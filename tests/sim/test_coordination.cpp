@@ -1,10 +1,16 @@
 // sim/coordination: the invariants of the issue on short runs of every
 // approach — an award only to a robot that hears the auction or through an
-// acquaintance, one current task per robot, counts that add up — and that
-// indirect awards happen when communication is poor.
+// acquaintance, one current task per robot, counts that add up — that
+// indirect awards happen when communication is poor, that a waiting leaf
+// starts only once its robot was told of its predecessors (§4.1), and that a
+// rejected indirect award is subcontracted by its relay (§4.2).
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+
+#include <map>
+#include <set>
+#include <utility>
 
 #include "coba/sim/coordination.hpp"
 #include "coba/sim/simulation.hpp"
@@ -24,17 +30,26 @@ SimConfig busy_config(double mu2) {
 struct Checked {
   CoordinationStats stats;
   WorldStats world;
+  std::int64_t subcontract_awards = 0;
 };
 
 /// Steps the world and the coordinator, checking every invariant each step.
 Checked run_checked(const SimConfig& c, Approach approach, std::uint64_t seed, int steps) {
   World world(c, seed);
   Coordinator coordinator(c, approach, seed, c.robot_count());
-  Trace trace(false);
+  Trace trace(true);
   const std::string rerun = fmt::format("seed {} approach {} mu2 {}", seed, to_string(approach), c.comm.mu2);
+  std::int64_t subcontract_awards = 0;
+  std::size_t seen = 0;
   for (int t = 0; t < steps; ++t) {
     world.begin_step(trace);
     coordinator.step(world, trace);
+    // (site, relay) of the indirect awards rejected at this step.
+    std::set<std::pair<int, int>> rejected_now;
+    for (; seen < trace.events().size(); ++seen) {
+      const Event& e = trace.events()[seen];
+      if (e.kind == EventKind::AwardRejected) rejected_now.insert({e.site, e.other});
+    }
     for (const AwardRecord& a : coordinator.awards_now()) {
       const Topology& topo = world.topology();
       switch (a.kind) {
@@ -51,7 +66,14 @@ Checked run_checked(const SimConfig& c, Approach approach, std::uint64_t seed, i
           EXPECT_EQ(a.degree, coordinator.acquaintances().degree(a.robot, a.executor));
           break;
       }
-      EXPECT_EQ(world.sites()[static_cast<std::size_t>(a.site)].finder, a.auctioneer);
+      // A site's auction is its finder's; a subcontract is the auction of the
+      // relay whose award was just rejected, so the checks above apply to it.
+      if (a.subcontract) {
+        EXPECT_TRUE(rejected_now.contains({a.site, a.auctioneer})) << rerun << " step " << world.now();
+        ++subcontract_awards;
+      } else {
+        EXPECT_EQ(world.sites()[static_cast<std::size_t>(a.site)].finder, a.auctioneer);
+      }
     }
     // Each robot acts on at most one task, the front of its queue, which is
     // its own (as executor, or as relay while relaying).
@@ -63,6 +85,11 @@ Checked run_checked(const SimConfig& c, Approach approach, std::uint64_t seed, i
         EXPECT_TRUE(task.phase != TaskPhase::Done && task.phase != TaskPhase::Abandoned) << rerun;
         EXPECT_EQ(task.phase == TaskPhase::Relaying ? task.relay : task.executor, r) << rerun;
         EXPECT_EQ(world.sites()[static_cast<std::size_t>(task.site)].status, SiteStatus::Discovered) << rerun << " step " << world.now();
+        if (task.phase == TaskPhase::Working) {
+          for (int l = 0; l < kLeafCount; ++l) {
+            EXPECT_TRUE(!task.awaits[static_cast<std::size_t>(l)] || task.told_done[static_cast<std::size_t>(l)]) << rerun;
+          }
+        }
       }
     }
     world.end_step(trace);
@@ -73,7 +100,7 @@ Checked run_checked(const SimConfig& c, Approach approach, std::uint64_t seed, i
       EXPECT_LE(static_cast<double>(s.closed_at), s.deadline);
     }
   }
-  return {coordinator.stats(), world.stats()};
+  return {coordinator.stats(), world.stats(), subcontract_awards};
 }
 
 TEST(Coordination, InvariantsHoldForEveryApproach) {
@@ -113,6 +140,109 @@ TEST(Coordination, RunsAreDeterministicPerSeedWithEveryApproach) {
     EXPECT_EQ(stat_items(a), stat_items(b)) << to_string(approach);
     EXPECT_GT(a.stats.nct, 0) << to_string(approach);
   }
+}
+
+/// The order the site's constraints impose, as docs/sim.md states it:
+/// find before clear (garbage, obstacles or push) before transport.
+int stage_of(int leaf) {
+  return leaf == static_cast<int>(Leaf::Find) ? 0 : leaf == static_cast<int>(Leaf::Transport) ? 2 : 1;
+}
+
+/// Replays a trace: at each task-started, the starting robot must have had a
+/// `notified` event for every leaf of the site's current allocation (the
+/// `awarded` leaves since the site's last auction-opened) of an earlier
+/// stage, since that allocation began. Returns the number of predecessors so
+/// checked.
+int check_started_after_notifications(const Trace& trace, const std::string& rerun) {
+  std::map<int, std::set<int>> allocation;              // site → awarded leaves of its current round
+  std::map<std::pair<int, int>, std::set<int>> told;    // (site, robot) → leaves it was told are done
+  int checked = 0;
+  for (const Event& e : trace.events()) {
+    const int leaf = static_cast<int>(e.value);
+    switch (e.kind) {
+      case EventKind::AuctionOpened:
+        allocation[e.site].clear();
+        std::erase_if(told, [&](const auto& kv) { return kv.first.first == e.site; });
+        break;
+      case EventKind::Awarded: allocation[e.site].insert(leaf); break;
+      case EventKind::Notified: told[{e.site, e.robot}].insert(leaf); break;
+      case EventKind::TaskStarted:
+        for (const int p : allocation[e.site]) {
+          if (stage_of(p) >= stage_of(leaf)) continue;
+          EXPECT_TRUE(told[std::make_pair(e.site, e.robot)].contains(p))
+              << rerun << ": robot " << e.robot << " started leaf " << leaf << " of site " << e.site << " at step " << e.step
+              << " untold of leaf " << p;
+          ++checked;
+        }
+        break;
+      default: break;
+    }
+  }
+  return checked;
+}
+
+TEST(Accountability, AWaitingTaskStartsOnlyAfterItsRobotIsToldOfEachPredecessor) {
+  for (const Approach approach : {Approach::Coba, Approach::TraderBots, Approach::Cobos}) {
+    for (const double mu2 : {80.0, 120.0}) {
+      SimConfig c = busy_config(mu2);
+      c.approach = approach;
+      int checked = 0;
+      for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL}) {
+        const RunResult r = run_simulation(c, {.seed = seed, .steps = 3000, .trace = true});
+        checked += check_started_after_notifications(r.trace, fmt::format("seed {} approach {} mu2 {}", seed, to_string(approach), mu2));
+      }
+      EXPECT_GT(checked, 0) << to_string(approach) << " " << mu2;
+    }
+  }
+}
+
+TEST(Accountability, PerfectCommunicationDeliversEveryReportOnItsFirstTry) {
+  for (const Approach approach : {Approach::Coba, Approach::TraderBots, Approach::Cobos}) {
+    const Checked r = run_checked(busy_config(1e6), approach, 4, 3000);  // one sub-network, no loss
+    EXPECT_EQ(r.stats.messages.lost, 0);
+    EXPECT_GT(r.stats.reports.sent, 0) << to_string(approach);
+    EXPECT_EQ(r.stats.reports.delivered, r.stats.reports.sent) << to_string(approach);
+    EXPECT_EQ(r.stats.reports.retries, 0) << to_string(approach);
+    EXPECT_GT(r.stats.notifications.sent, 0) << to_string(approach);
+    EXPECT_EQ(r.stats.notifications.retries, 0) << to_string(approach);
+    EXPECT_GT(r.world.nct, 0);
+  }
+}
+
+TEST(Accountability, PoorCommunicationRetriesReportsAndStillCompletesSites) {
+  for (const Approach approach : {Approach::Coba, Approach::TraderBots, Approach::Cobos}) {
+    const Checked r = run_checked(busy_config(80.0), approach, 5, 3000);
+    EXPECT_GT(r.stats.reports.retries, 0) << to_string(approach);
+    EXPECT_GT(r.stats.reports.delivered, 0) << to_string(approach);
+    EXPECT_LE(r.stats.reports.delivered, r.stats.reports.sent);
+    EXPECT_LE(r.stats.notifications.delivered, r.stats.notifications.sent);
+    EXPECT_GT(r.world.nct, 0) << to_string(approach);
+  }
+}
+
+// The award checks of run_checked apply to subcontract awards with the relay
+// as auctioneer (its sub-network, or its acquaintance for an indirect one).
+TEST(Subcontracting, ARejectedIndirectAwardIsAuctionedAgainByItsRelay) {
+  std::int64_t subcontracts = 0, allocated = 0;
+  for (const std::uint64_t seed : {1ULL, 2ULL}) {
+    const Checked r = run_checked(busy_config(80.0), Approach::Coba, seed, 4000);
+    EXPECT_EQ(r.stats.subcontracts, r.stats.relays_rejected) << "seed " << seed;
+    EXPECT_EQ(r.subcontract_awards, r.stats.subcontracts_allocated) << "seed " << seed;
+    subcontracts += r.stats.subcontracts;
+    allocated += r.stats.subcontracts_allocated;
+  }
+  EXPECT_GT(subcontracts, 0);
+  EXPECT_GT(allocated, 0);
+}
+
+TEST(Subcontracting, RunsWithSubcontractsAndRetriesAreDeterministic) {
+  SimConfig c = busy_config(80.0);
+  const RunOptions opt{.seed = 1, .steps = 4000, .trace = true};
+  const RunResult a = run_simulation(c, opt), b = run_simulation(c, opt);
+  EXPECT_EQ(a.trace.events(), b.trace.events());
+  EXPECT_EQ(stat_items(a), stat_items(b));
+  EXPECT_GT(a.coordination.subcontracts, 0);
+  EXPECT_GT(a.coordination.reports.retries, 0);
 }
 
 TEST(Coordination, ApproachNamesRoundTrip) {

@@ -4,15 +4,26 @@
 // it with the approach's allocator (heuristic::allocate), sends the awards over
 // the lossy network, and the winners travel, wait for their predecessors and
 // work. An indirect award goes to the relay, which travels until it can hear
-// the executor and passes the award on. A lost or rejected award releases the
-// site's tasks and the site is auctioned again; so is a site nobody could take,
-// every CoordinationConfig::reauction_interval steps until its deadline.
+// the executor and passes the award on. A lost award releases the site's tasks
+// and the site is auctioned again; so is a site nobody could take, every
+// CoordinationConfig::reauction_interval steps until its deadline.
+//
+// Accountability (§4.1) is by messages over the lossy network: the finder
+// manages the site; an executor that finishes a leaf reports it to the
+// manager, who notifies the executors of the leaves waiting on it; a waiting
+// leaf starts only once its executor has been told of each predecessor.
+// Undelivered messages stay in their sender's outbox and are retried every step.
+//
+// Subcontracting (§4.2): when an executor rejects an indirect award, the relay
+// auctions that one leaf itself; only if nobody takes it is the whole site
+// auctioned again.
 //
 // The acquaintance network evolves by Algorithm 1: every robot whose
 // sub-network changed departs from the robots it left and arrives at its new
 // sub-network (exchange_on_changes), at every step.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <random>
@@ -38,7 +49,8 @@ enum class TaskPhase {
 /// One awarded leaf. Invariants: executor >= 0; relay >= 0 only for an
 /// indirect award, and only while Relaying is the task in the relay's queue;
 /// work_left in [0, duration]; Done ⇔ work_left == 0 after Working; a Done or
-/// Abandoned task is in no queue.
+/// Abandoned task is in no queue; Working or Done ⇒ told_done[l] for every l
+/// with awaits[l]; notice_queued[l] ⇒ awaits[l].
 struct Task {
   int site = 0;
   Leaf leaf = Leaf::Find;
@@ -49,6 +61,41 @@ struct Task {
   double duration = 0.0;       ///< nominal duration × the executor's work factor
   double work_left = 0.0;
   std::int64_t assigned_at = 0;  ///< the step it joined its current robot's queue
+  std::array<bool, kLeafCount> awaits{};     ///< the leaves of its allocation in an earlier stage (find → clear → transport)
+  std::array<bool, kLeafCount> told_done{};  ///< the executor's knowledge: the predecessors it was notified of
+  /// The manager's side: the notifications for this task it has queued
+  /// (each predecessor is notified once per task).
+  std::array<bool, kLeafCount> notice_queued{};
+  bool manager_knows = true;  ///< false for a subcontracted task until the relay's message reached the manager
+};
+
+/// The accountability messages of §4.1: a completion report (executor →
+/// manager), a notification that a predecessor is done (manager → a waiting
+/// executor), and a subcontract's new executor (relay → manager).
+enum class MessageKind { Report, Notify, Reassign };
+
+/// A message in its sender's outbox, tried every step until delivered or
+/// obsolete (its task no longer in its site's current allocation).
+/// Invariants: from != to (a robot tells itself at once, no message); task
+/// indexes the coordinator's tasks: the leaf done (Report), the waiting task
+/// told (Notify), the subcontracted task (Reassign); leaf is Notify's done
+/// predecessor; tries >= 0.
+struct Message {
+  MessageKind kind = MessageKind::Report;
+  int from = 0;
+  int to = 0;
+  int site = 0;
+  int task = 0;
+  Leaf leaf = Leaf::Find;
+  int tries = 0;
+};
+
+/// Counts of one kind of accountability message, printed `<kind>_<name>: value`.
+/// Invariant: delivered <= sent; retries counts tries after the first.
+struct MessageCounts {
+  std::int64_t sent = 0;  ///< messages tried at least once
+  std::int64_t delivered = 0;
+  std::int64_t retries = 0;
 };
 
 /// An award as it was made, for the invariant "no award to a robot that
@@ -61,6 +108,7 @@ struct AwardRecord {
   int robot = -1;     ///< direct winner or relay; the auctioneer for Reserve
   int executor = -1;  ///< who does the leaf
   double degree = 0.0;  ///< a_{relay, executor} at the award (indirect only)
+  bool subcontract = false;  ///< made by a relay's sub-auction of one leaf; auctioneer is that relay
 };
 
 /// Counters of a run's coordination, printed `name: value`.
@@ -74,11 +122,17 @@ struct CoordinationStats {
   std::int64_t indirect_awards = 0;
   std::int64_t awards_lost = 0;       ///< an award message did not arrive: re-auction
   std::int64_t relays_delivered = 0;  ///< indirect awards passed on to their executor
-  std::int64_t relays_rejected = 0;   ///< the executor had meanwhile taken other work: re-auction
+  std::int64_t relays_rejected = 0;   ///< the executor had meanwhile taken other work: subcontract
   std::int64_t reauctions = 0;
   std::int64_t tasks_done = 0;
   std::int64_t tasks_abandoned = 0;  ///< released unfinished (re-auction or deadline)
   std::int64_t meetings = 0;         ///< Algorithm 1 runs
+  std::int64_t subcontracts = 0;            ///< relays' sub-auctions of a rejected leaf
+  std::int64_t subcontracts_allocated = 0;  ///< of which a new executor took the leaf
+  MessageCounts reports;        ///< completion reports, executor → manager
+  MessageCounts notifications;  ///< predecessor done, manager → waiting executor
+  MessageCounts reassignments;  ///< a subcontract's winner, relay → manager
+  std::int64_t messages_obsolete = 0;  ///< accountability messages dropped: their site was closed or re-auctioned
   CommStats messages;
 };
 
@@ -113,15 +167,43 @@ class Coordinator {
     bool tracked = false;
     std::int64_t next_auction = 0;
     std::vector<int> tasks;  ///< of the current allocation
+    std::array<bool, kLeafCount> reported_done{};  ///< the manager's knowledge: leaves reported done
+  };
+  /// An award of a clearing turned into a task, before it is queued.
+  struct Made {
+    Task task;
+    AwardRecord record;
   };
 
   void meet(const World& world);
+  /// The robots in an auction by `auctioneer`: itself first, then the idle
+  /// members of its sub-network whose call and bid arrived, then (CoBA) the
+  /// idle robots elsewhere, reachable only by indirect bids.
+  std::vector<int> participants(const World& world, int auctioneer);
+  /// Clears `tree` among `included` (participants()) with the approach's allocator.
+  heuristic::HeuristicResult clear(const World& world, int auctioneer, const std::vector<int>& included, model::TaskTree tree,
+                                   const std::string& name) const;
+  /// The task of one award of site s's auction by `auctioneer`; false (and
+  /// counted, traced) when the award message is lost.
+  bool make_task(const World& world, int site, int auctioneer, const model::Award& award, Trace& trace, Made& out);
+  /// Puts a made task in its holder's queue; returns its index.
+  int enqueue(World& world, const Task& task, Trace& trace);
   void auction(World& world, int site, Trace& trace);
+  /// The relay's sub-auction of the rejected task `rejected`; false when nobody took it.
+  bool subcontract(World& world, int rejected, Trace& trace);
   void execute(World& world, Trace& trace);
   void release(World& world, int site, bool reauction);
   bool send(const World& world, int from, int to);
   void sync(World& world, int robot);
-  [[nodiscard]] bool predecessors_done(const Task& task) const;
+  /// Sends `message`, or acts on it at once when its sender is its receiver.
+  void post(const World& world, const Message& message, Trace& trace);
+  void receive(const World& world, const Message& message, Trace& trace);
+  /// The manager of site s queues a notification of each reported predecessor
+  /// to each task waiting on it that it knows of.
+  void notify_waiting(const World& world, int site, Trace& trace);
+  /// Tries every pending message of the given kinds once, senders in index order.
+  void try_outboxes(const World& world, const std::vector<MessageKind>& kinds, Trace& trace);
+  [[nodiscard]] bool told_all_predecessors(const Task& task) const;
 
   SimConfig config_;
   Approach approach_;
@@ -129,6 +211,7 @@ class Coordinator {
   std::vector<std::mt19937_64> message_rng_;  ///< per sender
   std::vector<Task> tasks_;
   std::vector<std::deque<int>> queues_;
+  std::vector<std::vector<Message>> outboxes_;  ///< per sender, oldest first
   std::vector<SiteState> sites_;
   std::vector<AwardRecord> awards_now_;
   CoordinationStats stats_;

@@ -24,6 +24,15 @@ enum class EventKind {
   AwardLost,          ///< site, robot (the intended winner), value (the leaf index): the award message was lost
   TaskStarted,        ///< site, robot, value (the leaf index)
   TaskDone,           ///< site, robot, value (the leaf index)
+  // Accountability (§4.1): each at the moment the message reached its receiver
+  // (or at once when sender and receiver are one robot).
+  Reported,    ///< site, robot (the manager), other (the executor), value (the leaf index): a completion report arrived
+  Notified,    ///< site, robot (the executor told), other (the manager), value (the done predecessor's leaf index)
+  Reassigned,  ///< site, robot (the manager), other (the new executor), value (the leaf index): a subcontract's winner learnt
+  // Subcontracting (§4.2).
+  AwardRejected,      ///< site, robot (the executor), other (the relay), value (the leaf index)
+  SubcontractOpened,  ///< site, robot (the relay, its auctioneer), value (robots it reached)
+  SubcontractFailed,  ///< site, robot (the relay), value (the leaf index): the whole site is auctioned again
 };
 [[nodiscard]] const char* to_string(EventKind kind);
 
