@@ -37,6 +37,7 @@ struct SolveCommandOptions {
   std::uint64_t node_limit = 0;
   double time_limit = 0.0;
   bool no_local_search = false;
+  int threads = 2;
   bool no_restarts = false;
   std::string scope = "chordal";
 };
@@ -153,6 +154,7 @@ int run_solve(const SolveCommandOptions& opt) {
   options.node_limit = opt.node_limit;
   options.time_limit_s = opt.time_limit;
   options.local_search = !opt.no_local_search;
+  options.threads = opt.threads;
   options.restarts = !opt.no_restarts;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
   for (auto& [file, input] : nets) {
@@ -259,6 +261,10 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
   sv->add_option("--time-limit", solve_opt->time_limit, "Stop with 'unknown' after this many seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
   sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not try min-conflicts local search before and between restarts");
+  sv->add_option("--threads", solve_opt->threads,
+                 "2: the local search runs in its own thread beside the tree search; 1: they take turns in one")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
   sv->add_option("--scope", solve_opt->scope, "Triangles revised in search: chordal (partial path consistency) or complete")
       ->check(CLI::IsMember({"chordal", "complete"}))

@@ -50,13 +50,14 @@ class LocalSearch::Impl {
     for (std::size_t e = 0; e < edges_.size(); ++e) refresh(e);
   }
 
-  bool run(std::uint64_t budget, double seconds) {
+  bool run(std::uint64_t budget, double seconds, const std::atomic<bool>* stop) {
     const auto start = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < budget && !violated_.empty(); ++k) {
       const auto [i, j] = edges_[violated_[rng_.below(violated_.size())]];
       move(rng_.chance(0.5) ? i : j);
       if (++moves_ % kRenumberEvery == 0) {
         renumber();
+        if (stop != nullptr && stop->load(std::memory_order_relaxed)) break;
         if (seconds > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= seconds) break;
       }
     }
@@ -253,7 +254,7 @@ class LocalSearch::Impl {
 LocalSearch::LocalSearch(const Network& net, std::uint64_t seed, double noise, bool breakout)
     : impl_(std::make_unique<Impl>(net, seed, noise, breakout)) {}
 LocalSearch::~LocalSearch() = default;
-bool LocalSearch::run(std::uint64_t moves, double seconds) { return impl_->run(moves, seconds); }
+bool LocalSearch::run(std::uint64_t moves, double seconds, const std::atomic<bool>* stop) { return impl_->run(moves, seconds, stop); }
 std::vector<Endpoints> LocalSearch::solution() const { return impl_->solution(); }
 std::uint64_t LocalSearch::moves() const { return impl_->moves(); }
 std::size_t LocalSearch::pairs() const { return impl_->pairs(); }

@@ -3,11 +3,14 @@
 #include "coba/temporal/local_search.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace coba::temporal {
 
@@ -199,6 +202,10 @@ class Search {
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
       : input_(input), net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, options.scope), alg_(algebra()) {}
 
+  Search(const Search&) = delete;
+  Search& operator=(const Search&) = delete;
+  ~Search() { stop_worker(); }
+
   SolveResult run();
 
  private:
@@ -237,7 +244,29 @@ class Search {
   // the search was, and the search is drawn to what the local search almost
   // satisfied. (Value order only: completeness and proofs are unaffected.)
   std::vector<Relation> phase_;
-  void phases_from_local_search();
+  void phases_from(const std::vector<Endpoints>& ends);
+  void phases_from_local_search() { phases_from(local_->solution()); }
+
+  // The portfolio (options.threads >= 2): the local search in its own
+  // thread. It publishes its configuration every kPublishMoves moves; the
+  // tree search takes the newest one at each restart, and polls `found` at
+  // every node. Only the worker touches local_ until stop_worker() joined it.
+  struct Portfolio {
+    std::atomic<bool> stop{false};
+    std::atomic<bool> found{false};  // set (release) after `solution` is written
+    std::vector<Endpoints> solution;
+    std::mutex mutex;                // guards latest and fresh
+    std::vector<Endpoints> latest;
+    bool fresh = false;
+  };
+  static constexpr std::uint64_t kPublishMoves = 1U << 12;
+  void start_worker();
+  void stop_worker();
+  // True when the worker realised the network (endpoints then in `result`).
+  bool worker_found(SolveResult& result);
+  void phases_from_worker();
+  std::unique_ptr<Portfolio> portfolio_;
+  bool worker_checked_ = false;
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
 
@@ -273,10 +302,55 @@ class Search {
   }
   std::vector<Frame> frames_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::thread worker_;  // last: joined (by stop_worker) before anything it uses goes
 };
 
-void Search::phases_from_local_search() {
-  const std::vector<Endpoints> ends = local_->solution();
+void Search::start_worker() {
+  portfolio_ = std::make_unique<Portfolio>();
+  worker_ = std::thread([this, p = portfolio_.get()] {
+    while (!p->stop.load(std::memory_order_relaxed)) {
+      const bool done = local_->run(kPublishMoves, 0.0, &p->stop);
+      std::vector<Endpoints> ends = local_->solution();
+      if (done) {
+        p->solution = std::move(ends);
+        p->found.store(true, std::memory_order_release);
+        return;
+      }
+      const std::lock_guard<std::mutex> lock(p->mutex);
+      p->latest = std::move(ends);
+      p->fresh = true;
+    }
+  });
+}
+
+void Search::stop_worker() {
+  if (!worker_.joinable()) return;
+  portfolio_->stop.store(true, std::memory_order_relaxed);
+  worker_.join();
+}
+
+bool Search::worker_found(SolveResult& result) {
+  if (worker_checked_ || !portfolio_ || !portfolio_->found.load(std::memory_order_acquire)) return false;
+  worker_checked_ = true;  // a wrong claim (a bug) is checked once, then ignored
+  if (!satisfies(guide_, portfolio_->solution)) return false;
+  result.status = SolveStatus::Consistent;
+  result.endpoints = portfolio_->solution;
+  result.stats.found_by_local_search = true;
+  return true;
+}
+
+void Search::phases_from_worker() {
+  std::vector<Endpoints> ends;
+  {
+    const std::lock_guard<std::mutex> lock(portfolio_->mutex);
+    if (!portfolio_->fresh) return;
+    portfolio_->fresh = false;
+    ends.swap(portfolio_->latest);
+  }
+  phases_from(ends);
+}
+
+void Search::phases_from(const std::vector<Endpoints>& ends) {
   const auto n = static_cast<std::size_t>(net_.size());
   for (const auto& [i, j] : candidates_) {  // the only edges split in phase 1
     const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
@@ -401,6 +475,8 @@ Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
 SolveResult Search::run() {
   SolveResult result;
   auto finish = [&](SolveStatus status) {
+    stop_worker();
+    if (local_) result.stats.local_search_moves = local_->moves();
     if (result.status != SolveStatus::Consistent) result.status = status;
     result.stats.pc = pc_.stats();
     result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -437,6 +513,10 @@ SolveResult Search::run() {
     local_ = std::make_unique<LocalSearch>(guide_);
     if (try_local_search(4 * local_->pairs(), 0.0, result)) return finish(SolveStatus::Consistent);
     phases_from_local_search();
+    // Two threads: from here on the local search runs beside the tree search
+    // (starting it before the first budget gave A(500) worse first phases:
+    // median 11.6 s against 9.2 s).
+    if (options_.threads >= 2) start_worker();
   }
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
@@ -470,6 +550,7 @@ SolveResult Search::run() {
         frames_.pop_back();
         continue;
       }
+      if (worker_found(result)) return finish(SolveStatus::Consistent);
       if (limit_reached(result)) return finish(SolveStatus::Unknown);
       pc_.undo(top.mark);
       const Relation piece = top.pieces[top.next++];
@@ -493,7 +574,9 @@ SolveResult Search::run() {
         ++result.stats.restarts;
         backtracks_at_restart = result.stats.backtracks;
         budget = kRestartUnit * luby(++luby_index);
-        if (local_) {
+        if (portfolio_) {
+          phases_from_worker();
+        } else if (local_) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
           const double allowed = kLocalShare * elapsed - local_seconds_;
           if (allowed > 0.0) {

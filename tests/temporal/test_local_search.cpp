@@ -153,5 +153,20 @@ TEST(Solve, LocalSearchOnAndOffGiveTheSameAnswers) {
   EXPECT_GT(by_local_search, 0);
 }
 
+TEST(Solve, PortfolioThreadGivesTheSameAnswers) {
+  // threads = 2 runs the local search beside the tree search; whoever
+  // finishes first answers, so the path differs but the answer may not.
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Network net = seed % 2 == 0 ? planted_network({80, 9.5, 6.5, seed}, "p") : random_network({60, 9.5, 6.5, seed}, "a");
+    SolveOptions portfolio;
+    portfolio.threads = 2;
+    const SolveResult one = solve(net), two = solve(net, portfolio);
+    ASSERT_EQ(one.status, two.status) << "seed " << seed;
+    if (two.status == SolveStatus::Consistent) {
+      ASSERT_TRUE(satisfies(net, two.endpoints)) << "seed " << seed;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace coba::temporal

@@ -4,6 +4,7 @@
 // and every realisation it returns is checked against the network.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -28,9 +29,10 @@ class LocalSearch {
   LocalSearch(const LocalSearch&) = delete;
   LocalSearch& operator=(const LocalSearch&) = delete;
 
-  /// Makes up to `moves` more moves, for at most `seconds` (0: no limit);
-  /// true once every relation holds.
-  bool run(std::uint64_t moves, double seconds = 0.0);
+  /// Makes up to `moves` more moves, for at most `seconds` (0: no limit),
+  /// and stops early once `*stop` is true (checked every few hundred moves,
+  /// so another thread can end it); true once every relation holds.
+  bool run(std::uint64_t moves, double seconds = 0.0, const std::atomic<bool>* stop = nullptr);
   /// Integer endpoints satisfying every relation; valid after run() returned true.
   [[nodiscard]] std::vector<Endpoints> solution() const;
   [[nodiscard]] std::uint64_t moves() const;

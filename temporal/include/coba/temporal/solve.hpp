@@ -37,6 +37,13 @@ struct SolveOptions {
   /// Try min-conflicts local search for a realisation before searching
   /// (local_search.hpp); it can only find solutions, never refute.
   bool local_search = true;
+  /// 1: the local search and the tree search take turns in one thread (the
+  /// local search gets half the time). 2 or more: the local search runs in a
+  /// thread of its own beside the tree search (a portfolio), hands it fresh
+  /// phases at every restart and ends the solve as soon as it realises the
+  /// network. Same answers either way; a second core halves the wall time of
+  /// networks where both are needed.
+  int threads = 1;
   /// Triangles revised during search: Chordal (partial path consistency on a
   /// chordal completion; cheap nodes) or Complete (classic PC; stronger
   /// pruning, dearer nodes).
