@@ -2,7 +2,7 @@
 # Whole-process timings of one `coba sim` run (100,000 steps by default) as
 # the team grows (Table 1's 8/8/4 proportions, n_r = 20 ... 200) and as the
 # arrival rate λ grows (Table 1's team), medians over repeated runs
-# (hyperfine, user + system CPU and wall). Prints markdown for bench/RESULTS.md.
+# (hyperfine: median wall, mean user + system CPU). Prints markdown for bench/RESULTS.md.
 #   bench/sim.sh [BUILD_DIR] [RUNS] [STEPS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -31,21 +31,20 @@ row() {  # label robots lambda
   hyperfine --runs "$runs" --warmup 0 --export-json "$work/h.json" --style none \
     "$coba sim --config $work/c.json --steps $steps --seed 1" >/dev/null 2>&1
   python3 - "$work/h.json" "$1" <<'EOF'
-import json, statistics, sys
+import json, sys
 r = json.load(open(sys.argv[1]))["results"][0]
-cpu = statistics.median([u + s for u, s in zip(r["user"], r["system"])])
-print("| %s | %.2f | %.2f |" % (sys.argv[2], r["median"], cpu))
+print("| %s | %.2f | %.2f |" % (sys.argv[2], r["median"], r["user"] + r["system"]))
 EOF
 }
 
 echo "Team size (λ = 8), $steps steps, median of $runs:"
 echo
-echo "| n_r (TYPE1/TYPE2/TYPE3 = 40/40/20 %) | wall (s) | CPU (s) |"
+echo "| n_r (TYPE1/TYPE2/TYPE3 = 40/40/20 %) | wall, median (s) | CPU, mean (s) |"
 echo "|---|---|---|"
 for n in 20 50 100 150 200; do row "$n" "$n" 8; done
 echo
 echo "Arrival rate (n_r = 20), $steps steps, median of $runs:"
 echo
-echo "| λ (sites per 10,000 steps) | wall (s) | CPU (s) |"
+echo "| λ (sites per 10,000 steps) | wall, median (s) | CPU, mean (s) |"
 echo "|---|---|---|"
 for l in 4 8 16 32; do row "$l" 20 "$l"; done

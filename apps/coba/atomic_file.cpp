@@ -32,4 +32,14 @@ bool AtomicFile::commit(std::string& error) {
   return true;
 }
 
+bool write_file_atomically(const std::string& path, const std::string& text, std::string& error) {
+  AtomicFile out(path);
+  if (!out.is_open()) {
+    error = path + ": cannot open for writing";
+    return false;
+  }
+  out.stream() << text;
+  return out.commit(error);
+}
+
 }  // namespace coba::apps

@@ -28,4 +28,8 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Writes `text` to `path` through an AtomicFile. False (with `error`
+/// naming the file) when it cannot be opened, written or renamed.
+bool write_file_atomically(const std::string& path, const std::string& text, std::string& error);
+
 }  // namespace coba::apps

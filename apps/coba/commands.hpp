@@ -35,6 +35,8 @@ void add_repair_commands(CLI::App& app, int& exit_code);
 void add_sim_commands(CLI::App& app, int& exit_code);
 /// Registers `coba sweep` (the experiments of the paper's Figures 5-9).
 void add_sweep_commands(CLI::App& app, int& exit_code);
+/// Registers `coba tune` (fits the acquaintance parameters of a scenario).
+void add_tune_commands(CLI::App& app, int& exit_code);
 /// Registers `coba allocate` (a heuristic or the exact solver on one instance).
 void add_allocate_commands(CLI::App& app, int& exit_code);
 /// Registers `coba gap` (the gap study, docs/gap-study.md).

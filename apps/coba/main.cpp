@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   coba::apps::add_repair_commands(app, exit_code);
   coba::apps::add_sim_commands(app, exit_code);
   coba::apps::add_sweep_commands(app, exit_code);
+  coba::apps::add_tune_commands(app, exit_code);
   coba::apps::add_allocate_commands(app, exit_code);
   coba::apps::add_gap_commands(app, exit_code);
   try {

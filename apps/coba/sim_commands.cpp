@@ -7,6 +7,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/simulation.hpp"
 
@@ -24,15 +25,9 @@ struct SimCommandOptions {
 };
 
 int run_sim(const SimCommandOptions& opt) {
-  sim::SimConfig config;
-  if (!opt.config.empty()) {
-    const sim::ConfigRead read = sim::read_config_file(opt.config);
-    if (!read.ok()) {
-      std::cerr << "coba sim: " << read.describe() << '\n';
-      return kExitBadInput;
-    }
-    config = read.config;
-  }
+  std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sim");
+  if (!loaded) return kExitBadInput;
+  sim::SimConfig& config = *loaded;
   if (opt.seed) config.seed = *opt.seed;
   if (opt.steps) config.steps = *opt.steps;
   if (opt.approach && !sim::parse_approach(*opt.approach, config.approach)) {

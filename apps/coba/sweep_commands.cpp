@@ -18,6 +18,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/sweep.hpp"
 
@@ -88,16 +89,6 @@ std::optional<sim::SweepRunResult> read_run(const fs::path& file, const std::str
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;  // not ours or damaged: compute it again
   }
-}
-
-bool write_text(const fs::path& path, const std::string& text, std::string& error) {
-  AtomicFile out(path.string());
-  if (!out.is_open()) {
-    error = path.string() + ": cannot open for writing";
-    return false;
-  }
-  out.stream() << text;
-  return out.commit(error);
 }
 
 std::string duration_text(double seconds) {
@@ -195,15 +186,9 @@ std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::p
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 int run_sweep(const SweepCommandOptions& opt) {
-  sim::SimConfig base;
-  if (!opt.config.empty()) {
-    const sim::ConfigRead read = sim::read_config_file(opt.config);
-    if (!read.ok()) {
-      std::cerr << "coba sweep: " << read.describe() << '\n';
-      return kExitBadInput;
-    }
-    base = read.config;
-  }
+  const std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sweep");
+  if (!loaded) return kExitBadInput;
+  const sim::SimConfig& base = *loaded;
   const std::int64_t steps = opt.steps.value_or(base.steps);
   const std::uint64_t seed = opt.seed.value_or(base.seed);
   std::vector<sim::Figure> figures;
@@ -257,7 +242,7 @@ int run_sweep(const SweepCommandOptions& opt) {
     const Job& job = jobs[missing[m]];
     results[missing[m]] = sim::run_sweep_point(figures[job.figure], job.run, steps, seed);
     std::string error;
-    if (!write_text(job.file, to_json(results[missing[m]], job.fingerprint).dump() + "\n", error)) {
+    if (!write_file_atomically(job.file.string(), to_json(results[missing[m]], job.fingerprint).dump() + "\n", error)) {
       const std::lock_guard lock(error_mutex);
       write_error = error;
     }
@@ -281,7 +266,7 @@ int run_sweep(const SweepCommandOptions& opt) {
     const fs::path script = out / fmt::format("fig{}.gp", f.number);
     const fs::path partial = out / fmt::format("fig{}.png.part", f.number);
     std::string error;
-    if (!write_text(csv, figure_csv(f, jobs, results, i), error) || !write_text(script, figure_script(f, csv, partial), error)) {
+    if (!write_file_atomically(csv.string(), figure_csv(f, jobs, results, i), error) || !write_file_atomically(script.string(), figure_script(f, csv, partial), error)) {
       std::cerr << "coba sweep: " << error << '\n';
       return kExitBadInput;
     }

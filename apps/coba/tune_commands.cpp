@@ -1,0 +1,146 @@
+// coba tune: fits the acquaintance parameters (μ₁, σ₁, τ) of a scenario that
+// maximise CoBA's NCT − NFT (docs/sim.md; the paper's future work, §5.1).
+#include <fmt/format.h>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "coba/atomic_file.hpp"
+#include "coba/commands.hpp"
+#include "coba/sim/tune.hpp"
+#include "coba/sim_config_input.hpp"
+
+namespace coba::apps {
+namespace {
+
+struct TuneCommandOptions {
+  std::string config;
+  int runs = sim::TuneOptions{}.runs;
+  std::optional<std::int64_t> steps;   ///< default: the config's run.steps
+  std::optional<std::uint64_t> seed;   ///< default: the config's run.seed
+  int evaluations = sim::TuneOptions{}.max_evaluations;
+  std::string algorithm = sim::to_string(sim::TuneOptions{}.algorithm);
+  unsigned jobs = 0;
+  std::string out;  ///< the config with the tuned parameters
+  std::string csv;  ///< every evaluation
+  std::vector<double> mu1_bounds, sigma1_bounds, tau_bounds;  ///< empty or {lower, upper}
+};
+
+/// Shortest round-trip digits: the printed best is exactly what --out writes.
+std::string params_text(const sim::AcquaintanceConfig& p) { return fmt::format("mu1 {} sigma1 {} tau {}", p.mu1, p.sigma1, p.tau); }
+
+std::string evaluations_csv(const std::vector<sim::TuneEvaluation>& evaluations) {
+  std::string csv = "evaluation,mu1,sigma1,tau,nct_mean,nft_mean,objective,standard_error\n";
+  for (std::size_t k = 0; k < evaluations.size(); ++k) {
+    const sim::TuneEvaluation& e = evaluations[k];
+    csv += fmt::format("{},{},{},{},{},{},{},{}\n", k, e.params.mu1, e.params.sigma1, e.params.tau, e.nct_mean, e.nft_mean, e.objective,
+                       e.standard_error);
+  }
+  return csv;
+}
+
+int run_tune(const TuneCommandOptions& opt) {
+  std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba tune");
+  if (!loaded) return kExitBadInput;
+  const sim::SimConfig& config = *loaded;
+
+  sim::TuneOptions options;
+  options.runs = opt.runs;
+  options.steps = opt.steps.value_or(config.steps);
+  options.seed = opt.seed.value_or(config.seed);
+  options.jobs = opt.jobs;
+  options.max_evaluations = opt.evaluations;
+  if (!sim::parse_tune_algorithm(opt.algorithm, options.algorithm)) {
+    std::cerr << "coba tune: --algorithm: expected bobyqa, cobyla or neldermead, not \"" << opt.algorithm << "\"\n";
+    return kExitBadInput;
+  }
+  for (const auto& [given, bounds] : {std::pair{&opt.mu1_bounds, &options.mu1}, std::pair{&opt.sigma1_bounds, &options.sigma1},
+                                      std::pair{&opt.tau_bounds, &options.tau}}) {
+    if (!given->empty()) *bounds = {(*given)[0], (*given)[1]};  // CLI11 insists on two values
+  }
+  if (const std::vector<std::string> problems = sim::check_tune_options(config, options, opt.config); !problems.empty()) {
+    for (const std::string& p : problems) std::cerr << "coba tune: " << p << '\n';
+    return kExitBadInput;
+  }
+  if (config.approach != sim::Approach::Coba) {
+    std::cerr << "coba tune: the config's approach is " << sim::to_string(config.approach)
+              << "; tuning CoBA's (the acquaintance network is CoBA's alone), the approach kept in --out\n";
+  }
+
+  int index = 0;
+  const sim::TuneResult result = sim::tune_acquaintance(config, options, [&](const sim::TuneEvaluation& e) {
+    std::cerr << fmt::format("coba tune: evaluation {}: {}: objective {:.3f} ± {:.3f} (nct {:.3f}, nft {:.3f})\n", index++,
+                             params_text(e.params), e.objective, e.standard_error, e.nct_mean, e.nft_mean);
+  });
+  if (!result.ok()) {
+    std::cerr << "coba tune: " << result.message << '\n';
+    return kExitInternal;  // the options were checked: what remains is ours
+  }
+
+  std::cout << "status: " << sim::to_string(result.status) << '\n'
+            << "algorithm: " << sim::to_string(options.algorithm) << '\n'
+            << "runs_per_evaluation: " << options.runs << '\n'
+            << "start: " << params_text(config.acquaintance) << '\n'
+            << "start_objective: " << fmt::format("{}", result.start_objective) << '\n'
+            << "start_standard_error: " << fmt::format("{}", result.start_standard_error) << '\n'
+            << "best: " << params_text(result.best) << '\n'
+            << "best_objective: " << fmt::format("{}", result.best_objective) << '\n'
+            << "best_standard_error: " << fmt::format("{}", result.best_standard_error) << '\n'
+            << "gain: " << fmt::format("{}", result.best_objective - result.start_objective) << '\n'
+            << "gain_standard_error: " << fmt::format("{}", result.gain_standard_error) << '\n';
+  for (const auto& [name, value] : sim::stat_items(result.stats)) std::cout << name << ": " << value << '\n';
+
+  std::string error;
+  if (!opt.out.empty()) {
+    sim::SimConfig tuned = config;
+    tuned.acquaintance = result.best;
+    if (!write_file_atomically(opt.out, sim::write_config(tuned), error)) {
+      std::cerr << "coba tune: " << error << '\n';
+      return kExitBadInput;
+    }
+  }
+  if (!opt.csv.empty() && !write_file_atomically(opt.csv, evaluations_csv(result.evaluations), error)) {
+    std::cerr << "coba tune: " << error << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_tune_commands(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<TuneCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune", "Fit the acquaintance parameters (mu1, sigma1, tau) that maximise CoBA's NCT - NFT for a scenario (NLopt; docs/sim.md)");
+  cmd->add_option("--config", opt->config, "The scenario (JSON, docs/sim.md); its acquaintance parameters are the start point")->required();
+  // Range, not PositiveNumber: its message would quote the largest double.
+  const CLI::Range at_least_one(1, std::numeric_limits<int>::max());
+  cmd->add_option("--runs", opt->runs, "K: runs per evaluation, the same seeds seed, ..., seed+K-1 at every point")
+      ->check(at_least_one)
+      ->capture_default_str();
+  cmd->add_option("--steps", opt->steps, "Steps per run (default: the config's run.steps)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", opt->seed, "Base seed (default: the config's run.seed)");
+  cmd->add_option("--evaluations", opt->evaluations, "Most objective calls the optimiser may make")
+      ->check(at_least_one)
+      ->capture_default_str();
+  cmd->add_option("--algorithm", opt->algorithm, "bobyqa, cobyla or neldermead (NLopt's LN_*)")->capture_default_str();
+  const sim::TuneOptions defaults;
+  for (const auto& [name, target, bounds] :
+       {std::tuple{"--mu1-bounds", &opt->mu1_bounds, defaults.mu1}, std::tuple{"--sigma1-bounds", &opt->sigma1_bounds, defaults.sigma1},
+        std::tuple{"--tau-bounds", &opt->tau_bounds, defaults.tau}}) {
+    cmd->add_option(name, *target, fmt::format("LOWER,UPPER of the search (default {:g},{:g})", bounds.lower, bounds.upper))
+        ->expected(2)
+        ->delimiter(',');
+  }
+  cmd->add_option("--jobs", opt->jobs, "Threads for the runs of an evaluation (0: one per core)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Write the scenario with the best parameters here (a `coba sim --config` input)");
+  cmd->add_option("--csv", opt->csv, "Write every evaluation here (CSV)");
+  cmd->callback([opt, &exit_code] { exit_code = run_tune(*opt); });
+}
+
+}  // namespace coba::apps
