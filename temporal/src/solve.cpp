@@ -200,7 +200,7 @@ constexpr std::uint64_t kRestartUnit = 16;
 class Search {
  public:
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
-      : input_(input), net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, options.scope), alg_(algebra()) {}
+      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, options.scope), alg_(algebra()) {}
 
   Search(const Search&) = delete;
   Search& operator=(const Search&) = delete;
@@ -270,9 +270,8 @@ class Search {
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
 
-  const Network& input_;
   Network net_;
-  Network guide_;  // the input's pairs with their closed labels, for local search
+  Network guide_;  // every pair the first closure constrains, with its label: the local search's network
   std::unique_ptr<LocalSearch> local_;
   double local_seconds_ = 0.0;
   // The local search's share of the time: it makes four moves per
