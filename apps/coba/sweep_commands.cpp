@@ -3,6 +3,7 @@
 // written atomically once its run is done, so an interrupted sweep resumes
 // where it stopped: a file whose fingerprint matches is reused, any other
 // run is computed (in parallel). Then one CSV and one PNG per figure.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -166,17 +167,26 @@ std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::p
   std::string xtics;
   for (const sim::SweepPoint& p : f.points) xtics += fmt::format("{}{} {}", xtics.empty() ? "" : ", ", gnuplot_quote(p.label), p.x);
   std::string s = fmt::format(
-      "set terminal pngcairo size 1200,480 font 'Sans,10'\nset output {}\nset datafile separator ','\n"
-      "set key top left\nset grid ytics\nset xtics ({})\nset offsets graph 0.05, graph 0.05, 0, 0\n"
+      "set terminal pngcairo size 1200,480 font 'Sans,10' noenhanced\nset output {}\nset datafile separator ','\n"
+      "set key outside top center horizontal\nset grid ytics\nset xtics ({})\nset offsets graph 0.05, graph 0.05, 0, 0\n"
       "set multiplot layout 1,2 title {}\n",
       gnuplot_quote(png.string()), xtics, gnuplot_quote(f.title));
   const std::string xlabel = f.parameter == "composition" ? "n_TYPE1/n_TYPE2/n_TYPE3" : f.parameter;
+  // The approaches' points sit side by side (1.5 % of the axis apart), so
+  // equal means do not hide each other's error bars.
+  double x_min = f.points.front().x, x_max = f.points.front().x;
+  for (const sim::SweepPoint& p : f.points) {
+    x_min = std::min(x_min, p.x);
+    x_max = std::max(x_max, p.x);
+  }
+  const double dodge = 0.015 * std::max(x_max - x_min, 1.0);
   for (const auto& [column, name] : {std::pair{9, "NCT (completed sites)"}, std::pair{12, "NFT (failed sites)"}}) {
     s += fmt::format("set xlabel {}\nset ylabel {}\nset yrange [0:*]\nplot ", gnuplot_quote(xlabel), gnuplot_quote(std::string(name) + ", mean ± sd"));
     for (std::size_t k = 0; k < f.approaches.size(); ++k) {
       const std::string a = sim::to_string(f.approaches[k]);
-      s += fmt::format("{}{} using 5:(strcol(7) eq '{}' ? ${} : NaN):{} with yerrorlines lw 2 pt 7 title '{}'", k == 0 ? "" : ", \\\n     ",
-                       gnuplot_quote(csv.string()), a, column, column + 1, a);
+      const double shift = dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(f.approaches.size() - 1));
+      s += fmt::format("{}{} using ($5 + {:.6g}):(strcol(7) eq '{}' ? ${} : NaN):{} with yerrorlines lw 2 pt 7 title '{}'",
+                       k == 0 ? "" : ", \\\n     ", gnuplot_quote(csv.string()), shift, a, column, column + 1, a);
     }
     s += "\n";
   }
