@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "coba/temporal/generate.hpp"
+#include "coba/temporal/local_search.hpp"
 #include "coba/temporal/path_consistency.hpp"
 #include "coba/temporal/random.hpp"
 #include "coba/temporal/solve.hpp"
@@ -39,5 +40,20 @@ void BM_SolvePlanted(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(solve(input).status);
 }
 BENCHMARK(BM_SolvePlanted)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+// Min-conflicts moves on a closed A(n, 9.5, 6.5) network (the solver's
+// first local-search budget); time per 4096 moves.
+void BM_LocalSearchMoves(benchmark::State& state) {
+  Network net = random_network({static_cast<int>(state.range(0)), 9.5, 6.5, 1}, "bench");
+  if (!enforce_path_consistency(net).consistent) {
+    state.SkipWithError("the network is refuted by path consistency");
+    return;
+  }
+  for (auto _ : state) {
+    LocalSearch search(net);
+    benchmark::DoNotOptimize(search.run(4096));
+  }
+}
+BENCHMARK(BM_LocalSearchMoves)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -65,15 +65,18 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-// Reads every file; reports the first error and returns false.
-bool read_all(const std::vector<std::string>& files, std::vector<std::pair<std::string, Network>>& out) {
+// Reads and validates every file before anything runs; reports the first
+// error and returns false. Networks stay constraint lists, each made dense
+// in turn into one reused matrix (five A(1000) networks held dense cost
+// 2,500 fresh pages, about 28 ms here).
+bool read_all(const std::vector<std::string>& files, std::vector<std::pair<std::string, ConstraintList>>& out) {
   for (const std::string& file : files) {
-    ReadResult r = read_network_file(file);
+    ListReadResult r = read_network_file_lists(file);
     if (!r.ok()) {
       std::cerr << "coba: " << r.error.describe() << '\n';
       return false;
     }
-    for (Network& net : r.networks) out.emplace_back(file, std::move(net));
+    for (ConstraintList& net : r.networks) out.emplace_back(file, std::move(net));
   }
   return true;
 }
@@ -92,21 +95,22 @@ bool open_proof(const std::string& path, std::unique_ptr<AtomicFile>& proof) {
 }
 
 int run_pc(const PcOptions& opt) {
-  std::vector<std::pair<std::string, Network>> nets;
+  std::vector<std::pair<std::string, ConstraintList>> nets;
   if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
   if (!open_proof(opt.proof, proof)) return kExitBadInput;
   int refuted = 0;
-  for (auto& [file, input] : nets) {
+  Network closed;
+  for (const auto& [file, input] : nets) {
+    make_dense(input, closed);
     const auto start = std::chrono::steady_clock::now();
     // The input is kept only when a proof must embed it.
     std::unique_ptr<Network> kept;
     std::unique_ptr<ProofWriter> writer;
     if (proof) {
-      kept = std::make_unique<Network>(input);
+      kept = std::make_unique<Network>(closed);
       writer = std::make_unique<ProofWriter>(*kept);
     }
-    Network closed = std::move(input);
     PcStats stats;
     const PcOutcome outcome = enforce_path_consistency(closed, writer.get(), &stats);
     const double secs = seconds_since(start);
@@ -146,7 +150,7 @@ int run_pc(const PcOptions& opt) {
 }
 
 int run_solve(const SolveCommandOptions& opt) {
-  std::vector<std::pair<std::string, Network>> nets;
+  std::vector<std::pair<std::string, ConstraintList>> nets;
   if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
   if (!open_proof(opt.proof, proof)) return kExitBadInput;
@@ -157,7 +161,9 @@ int run_solve(const SolveCommandOptions& opt) {
   options.threads = opt.threads;
   options.restarts = !opt.no_restarts;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
-  for (auto& [file, input] : nets) {
+  Network input;
+  for (const auto& [file, list] : nets) {
+    make_dense(list, input);
     std::unique_ptr<ProofWriter> writer;
     if (proof) writer = std::make_unique<ProofWriter>(input);
     const SolveResult result = solve(input, options, writer.get());

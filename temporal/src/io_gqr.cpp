@@ -61,7 +61,7 @@ class GqrReader {
  public:
   GqrReader(std::istream& in, std::string_view source) : in_(in) { result_.error.source = source; }
 
-  ReadResult run() {
+  ListReadResult run() {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_no_;
@@ -80,7 +80,7 @@ class GqrReader {
   }
 
  private:
-  ReadResult fail(std::string message) {
+  ListReadResult fail(std::string message) {
     result_.networks.clear();
     result_.error.line = line_no_;
     result_.error.message = std::move(message);
@@ -111,7 +111,7 @@ class GqrReader {
     }
     std::string name = line.substr(hash + 1);
     while (!name.empty() && (name.back() == '\r' || name.back() == ' ' || name.back() == '\t')) name.pop_back();
-    current_ = make_interval_network(static_cast<int>(max_index + 1), std::move(name));
+    current_ = ConstraintList{std::move(name), std::vector<Sort>(static_cast<std::size_t>(max_index + 1), Sort::Interval), {}};
     seen_constraint_ = false;
     open_ = true;
     header_line_ = line_no_;
@@ -156,13 +156,11 @@ class GqrReader {
       fail("expected one or more variable indices after 'points'");
       return false;
     }
-    std::vector<Sort> sorts = current_.sorts;
     for (std::size_t t = 1; t < tokens.size(); ++t) {
       int v = 0;
       if (!index_of(tokens[t], "a point index", v)) return false;
-      sorts[static_cast<std::size_t>(v)] = Sort::Point;
+      current_.sorts[static_cast<std::size_t>(v)] = Sort::Point;
     }
-    current_ = make_network(std::move(sorts), std::move(current_.name));
     return true;
   }
 
@@ -204,7 +202,7 @@ class GqrReader {
       fail("unexpected \"" + std::string(rel_tokens[t + 1]) + "\" after ')'");
       return false;
     }
-    constrain(current_, i, j, rel);
+    current_.constraints.push_back({i, j, rel});
     seen_constraint_ = true;
     return true;
   }
@@ -216,8 +214,8 @@ class GqrReader {
   }
 
   std::istream& in_;
-  ReadResult result_;
-  Network current_;
+  ListReadResult result_;
+  ConstraintList current_;
   bool open_ = false;
   bool seen_constraint_ = false;
   int line_no_ = 0;
@@ -226,12 +224,12 @@ class GqrReader {
 
 }  // namespace
 
-ReadResult read_gqr(std::istream& in, std::string_view source) { return GqrReader(in, source).run(); }
+ListReadResult read_gqr_lists(std::istream& in, std::string_view source) { return GqrReader(in, source).run(); }
 
-ReadResult read_network_file(const std::string& path) {
+ListReadResult read_network_file_lists(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    ReadResult r;
+    ListReadResult r;
     r.error.source = path;
     r.error.message = "cannot open the file";
     return r;
@@ -240,8 +238,22 @@ ReadResult read_network_file(const std::string& path) {
   while ((c = in.peek()) != EOF && std::isspace(c) != 0) in.get();
   in.clear();
   in.seekg(0);
-  return (c == '{' || c == '[') ? read_json(in, path) : read_gqr(in, path);
+  return (c == '{' || c == '[') ? read_json_lists(in, path) : read_gqr_lists(in, path);
 }
+
+namespace {
+ReadResult dense(ListReadResult lists) {
+  ReadResult out;
+  out.error = std::move(lists.error);
+  out.networks.reserve(lists.networks.size());
+  for (const ConstraintList& list : lists.networks) out.networks.push_back(make_dense(list));
+  return out;
+}
+}  // namespace
+
+ReadResult read_gqr(std::istream& in, std::string_view source) { return dense(read_gqr_lists(in, source)); }
+ReadResult read_json(std::istream& in, std::string_view source) { return dense(read_json_lists(in, source)); }
+ReadResult read_network_file(const std::string& path) { return dense(read_network_file_lists(path)); }
 
 void write_gqr(std::ostream& out, const Network& net) {
   out << net.size() - 1 << " #" << net.name << '\n';

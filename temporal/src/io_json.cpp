@@ -32,7 +32,7 @@ int index_value(const json& value, const std::string& path, int n, const char* w
   return static_cast<int>(v);
 }
 
-Network network_from(const json& obj, const std::string& path) {
+ConstraintList network_from(const json& obj, const std::string& path) {
   if (!obj.is_object()) throw JsonFailure{path, "expected a network object"};
   std::string name;
   if (const auto it = obj.find("name"); it != obj.end()) {
@@ -53,7 +53,7 @@ Network network_from(const json& obj, const std::string& path) {
           Sort::Point;
     }
   }
-  Network net = make_network(std::move(sorts), std::move(name));
+  ConstraintList net{std::move(name), std::move(sorts), {}};
   if (const auto it = obj.find("constraints"); it != obj.end()) {
     if (!it->is_array()) throw JsonFailure{path + "/constraints", "expected an array of constraints"};
     for (std::size_t k = 0; k < it->size(); ++k) {
@@ -73,7 +73,7 @@ Network network_from(const json& obj, const std::string& path) {
         if (!basic) throw JsonFailure{rpath, "unknown relation \"" + rel[b].get<std::string>() + "\" for this pair"};
         r |= Relation::basic(*basic);
       }
-      constrain(net, i, j, r);
+      net.constraints.push_back({i, j, r});
     }
   }
   return net;
@@ -114,8 +114,8 @@ bool parse_json_text(std::string_view text, nlohmann::json& doc, InputError& err
   }
 }
 
-ReadResult read_json(std::istream& in, std::string_view source) {
-  ReadResult result;
+ListReadResult read_json_lists(std::istream& in, std::string_view source) {
+  ListReadResult result;
   result.error.source = source;
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   json doc;

@@ -36,8 +36,15 @@ class LocalSearch::Impl {
     where_.assign(edges_.size(), kNone);
     weight_.assign(edges_.size(), 1);
     adj_edge_.resize(static_cast<std::size_t>(n_));
+    adj_label_.resize(static_cast<std::size_t>(n_));
+    adj_table_.resize(static_cast<std::size_t>(n_));
     for (int i = 0; i < n_; ++i) {
-      for (const int j : adj_[static_cast<std::size_t>(i)]) adj_edge_[static_cast<std::size_t>(i)].push_back(edge_index(i, j));
+      const auto ui = static_cast<std::size_t>(i);
+      for (const int j : adj_[ui]) {
+        adj_edge_[ui].push_back(edge_index(i, j));
+        adj_label_[ui].push_back(net.at(i, j));
+        adj_table_[ui].push_back(static_cast<std::uint8_t>(net.pair(i, j).index()));
+      }
     }
     // Start from a random order of 2n endpoints.
     ends_.resize(static_cast<std::size_t>(n_));
@@ -115,30 +122,34 @@ class LocalSearch::Impl {
   // its constraints. Only the order against the neighbours' endpoints
   // matters, so the candidates are each neighbour endpoint and each gap
   // between two (sorted); for one neighbour the relation is constant on each
-  // of the five zones its endpoints cut, so all candidates are scored in one
-  // sweep over a difference array.
+  // of the five zones its endpoints cut (a table look-up, zone_basic_), so
+  // all candidates are scored in one sweep over a difference array.
   void move(int v) {
     const auto uv = static_cast<std::size_t>(v);
-    if (adj_[uv].empty()) return;
-    values_.clear();
-    for (const int u : adj_[uv]) {
-      values_.push_back(ends_[static_cast<std::size_t>(u)].lo);
-      values_.push_back(ends_[static_cast<std::size_t>(u)].hi);
+    const auto& adj = adj_[uv];
+    if (adj.empty()) return;
+    // Neighbour endpoints sorted with their owners, so that each one's
+    // candidate index is known without searching.
+    tagged_.clear();
+    for (std::size_t nb = 0; nb < adj.size(); ++nb) {
+      const Endpoints eu = ends_[static_cast<std::size_t>(adj[nb])];
+      tagged_.emplace_back(eu.lo, 2 * nb);
+      tagged_.emplace_back(eu.hi, 2 * nb + 1);
     }
-    std::sort(values_.begin(), values_.end());
-    values_.erase(std::unique(values_.begin(), values_.end()), values_.end());
+    std::sort(tagged_.begin(), tagged_.end());
     candidates_.clear();
+    position_.resize(tagged_.size());
     std::int64_t previous = std::numeric_limits<std::int64_t>::min();
-    for (const std::int64_t x : values_) {
-      if (x - 1 > previous) candidates_.push_back(x - 1);
-      candidates_.push_back(x);
-      previous = x;
+    for (const auto& [x, tag] : tagged_) {
+      if (x != previous) {
+        if (x - 1 > previous) candidates_.push_back(x - 1);
+        candidates_.push_back(x);
+        previous = x;
+      }
+      position_[tag] = candidates_.size() - 1;
     }
-    candidates_.push_back(values_.back() + 1);
+    candidates_.push_back(previous + 1);
     const std::size_t count = candidates_.size();
-    auto index_of = [&](std::int64_t x) {
-      return static_cast<std::size_t>(std::lower_bound(candidates_.begin(), candidates_.end(), x) - candidates_.begin());
-    };
 
     const Endpoints now = ends_[uv];
     const bool is_point = point(v);
@@ -150,7 +161,8 @@ class LocalSearch::Impl {
       // Valid candidates: a prefix (moving x- below x+) or a suffix (x+ above x-).
       const std::size_t first = (is_point || side == 0) ? 0 : static_cast<std::size_t>(
           std::upper_bound(candidates_.begin(), candidates_.end(), now.lo) - candidates_.begin());
-      const std::size_t last = (is_point || side == 1) ? count : index_of(now.hi);
+      const std::size_t last = (is_point || side == 1) ? count : static_cast<std::size_t>(
+          std::lower_bound(candidates_.begin(), candidates_.end(), now.hi) - candidates_.begin());
       if (first >= last) continue;
       auto option = [&](std::int64_t c) {
         return is_point ? Endpoints{c, c} : (side == 0 ? Endpoints{c, now.hi} : Endpoints{now.lo, c});
@@ -160,24 +172,25 @@ class LocalSearch::Impl {
         best = -1;  // a random-walk step: taken whatever it scores
         break;
       }
+      const std::int64_t fixed = side == 0 ? now.hi : now.lo;  // the endpoint that stays (a point: unused)
       diff_.assign(count + 1, 0);
-      for (std::size_t nb = 0; nb < adj_[uv].size(); ++nb) {
-        const int u = adj_[uv][nb];
+      for (std::size_t nb = 0; nb < adj.size(); ++nb) {
+        const Endpoints eu = ends_[static_cast<std::size_t>(adj[nb])];
+        const std::size_t a = position_[2 * nb], b = position_[2 * nb + 1];
+        const bool u_point = a == b;
+        const auto& basics = zone_basic_[static_cast<std::size_t>(adj_table_[uv][nb])][static_cast<std::size_t>(side)]
+                                        [static_cast<std::size_t>(is_point ? 0 : zone_of(fixed, eu))];
+        const Relation label = adj_label_[uv][nb];
         const std::int64_t w = weight_[adj_edge_[uv][nb]];
-        const Endpoints eu = ends_[static_cast<std::size_t>(u)];
-        const std::size_t a = index_of(eu.lo), b = index_of(eu.hi);
         // Zones: before u-, at u-, between, at u+, after u+ (three for a point u).
-        const std::array<std::pair<std::size_t, std::size_t>, 5> zones =
-            a == b ? std::array<std::pair<std::size_t, std::size_t>, 5>{{{0, a}, {a, a + 1}, {a + 1, count}, {0, 0}, {0, 0}}}
-                   : std::array<std::pair<std::size_t, std::size_t>, 5>{
-                         {{0, a}, {a, a + 1}, {a + 1, b}, {b, b + 1}, {b + 1, count}}};
-        for (const auto& [zone_from, zone_to] : zones) {
-          const std::size_t from = std::max(zone_from, first), to = std::min(zone_to, last);
+        const std::array<std::size_t, 6> bounds =
+            u_point ? std::array<std::size_t, 6>{0, a, a + 1, count, count, count}
+                    : std::array<std::size_t, 6>{0, a, a + 1, b, b + 1, count};
+        for (std::size_t zone = 0; zone < (u_point ? 3U : 5U); ++zone) {
+          const std::size_t from = std::max(bounds[zone], first), to = std::min(bounds[zone + 1], last);
           if (from >= to) continue;
-          // Representative: the end of the zone nearest the fixed endpoint, so
-          // that it is valid whenever any candidate of the zone is.
-          const std::int64_t c = side == 1 && !is_point ? candidates_[to - 1] : candidates_[from];
-          if (!holds(v, option(c), u, eu)) {
+          const int basic = basics[zone];
+          if (basic < 0 || !label.has(basic)) {
             diff_[from] += w;
             diff_[to] -= w;
           }
@@ -202,14 +215,68 @@ class LocalSearch::Impl {
       // is pushed out of the minimum instead of circling in it. Without
       // weights it stalls on tight networks (an A(300, 9.5, 6.5) network:
       // not realised in 1.2M moves without, in 0.36M with them).
-      for (std::size_t nb = 0; nb < adj_[uv].size(); ++nb) {
-        if (where_[adj_edge_[uv][nb]] != kNone) ++weight_[adj_edge_[uv][nb]];
+      for (const std::size_t e : adj_edge_[uv]) {
+        if (where_[e] != kNone) ++weight_[e];
       }
     }
     if (chosen.lo == now.lo && chosen.hi == now.hi) return;
     ends_[uv] = chosen;
     max_value_ = std::max(max_value_, chosen.hi);
     for (const std::size_t e : adj_edge_[uv]) refresh(e);
+  }
+
+  // Where x lies against u's endpoints: 0 before, 1 at u-, 2 between, 3 at
+  // u+, 4 after (a point u: 0, 1, 2).
+  static int zone_of(std::int64_t x, Endpoints eu) {
+    if (x < eu.lo) return 0;
+    if (x == eu.lo) return 1;
+    if (eu.lo == eu.hi) return 2;
+    if (x < eu.hi) return 2;
+    return x == eu.hi ? 3 : 4;
+  }
+
+  // zone_basic_[pair][side][fixed zone][moving zone]: the basic relation of
+  // v to u when v's moving endpoint (side 0: v-, side 1: v+; a point v: side
+  // 0, fixed zone 0) lies in one zone of u and its other endpoint in
+  // another, from basic_between on representative endpoints; -1 where the
+  // zones leave v no valid endpoints.
+  using ZoneTable = std::array<std::array<std::array<std::array<std::int8_t, 5>, 5>, 2>, 4>;
+  static ZoneTable derive_zone_table() {
+    ZoneTable table{};
+    for (int p = 0; p < 4; ++p) {
+      const SortPair pair{static_cast<Sort>(p / 2), static_cast<Sort>(p % 2)};
+      const bool v_point = pair.x == Sort::Point, u_point = pair.y == Sort::Point;
+      const Endpoints eu = u_point ? Endpoints{20, 20} : Endpoints{20, 40};
+      const int zones = u_point ? 3 : 5;
+      // A representative coordinate of each zone; `bias` separates two
+      // coordinates in the same open zone.
+      auto at = [&](int zone, int bias) -> std::int64_t {
+        const std::array<std::int64_t, 5> rep = u_point ? std::array<std::int64_t, 5>{10, 20, 30, 0, 0}
+                                                        : std::array<std::int64_t, 5>{10, 20, 30, 40, 50};
+        return rep[static_cast<std::size_t>(zone)] + (zone % 2 == 0 ? bias : 0);
+      };
+      for (int side = 0; side < 2; ++side) {
+        for (int f = 0; f < 5; ++f) {
+          for (int z = 0; z < 5; ++z) {
+            std::int8_t basic = -1;
+            if (z < zones && f < zones) {
+              Endpoints ev{};
+              if (v_point) {
+                ev = {at(z, 0), at(z, 0)};
+              } else if (side == 0) {
+                ev = {at(z, -1), at(f, 1)};
+              } else {
+                ev = {at(f, -1), at(z, 1)};
+              }
+              basic = static_cast<std::int8_t>(basic_between(pair, ev, eu));
+            }
+            table[static_cast<std::size_t>(p)][static_cast<std::size_t>(side)][static_cast<std::size_t>(f)]
+                 [static_cast<std::size_t>(z)] = basic;
+          }
+        }
+      }
+    }
+    return table;
   }
 
   std::size_t edge_index(int a, int b) {
@@ -246,6 +313,11 @@ class LocalSearch::Impl {
   std::vector<std::int64_t> weight_;                 // per edge, >= 1
   bool breakout_ = true;
   std::vector<Endpoints> ends_;
+  std::vector<std::vector<Relation>> adj_label_;    // v's relation to each neighbour, parallel to adj_
+  std::vector<std::vector<std::uint8_t>> adj_table_; // SortPair::index() of (v, neighbour), parallel to adj_
+  ZoneTable zone_basic_ = derive_zone_table();
+  std::vector<std::pair<std::int64_t, std::size_t>> tagged_;  // neighbour endpoint, 2 * slot + (is upper)
+  std::vector<std::size_t> position_;                         // per tag: its index in candidates_
   std::vector<std::int64_t> candidates_, values_;
   std::vector<std::int64_t> diff_;
   std::int64_t max_value_ = 0;

@@ -8,21 +8,36 @@ bool Network::all_intervals() const {
   return std::all_of(sorts.begin(), sorts.end(), [](Sort s) { return s == Sort::Interval; });
 }
 
-Network make_network(std::vector<Sort> sorts, std::string name) {
-  Network net;
-  net.name = std::move(name);
-  net.sorts = std::move(sorts);
-  const auto n = net.sorts.size();
-  net.relations.assign(n * n, allen::kUniversal);
-  const bool all_intervals = net.all_intervals();
+void reset_network(Network& out, std::vector<Sort> sorts, std::string name) {
+  out.name = std::move(name);
+  out.sorts = std::move(sorts);
+  const auto n = out.sorts.size();
+  out.relations.assign(n * n, allen::kUniversal);
+  const bool all_intervals = out.all_intervals();
   for (std::size_t i = 0; i < n; ++i) {
     if (!all_intervals) {
       for (std::size_t j = 0; j < n; ++j) {
-        net.relations[i * n + j] = Relation::universal(net.pair(static_cast<int>(i), static_cast<int>(j)));
+        out.relations[i * n + j] = Relation::universal(out.pair(static_cast<int>(i), static_cast<int>(j)));
       }
     }
-    net.relations[i * n + i] = Algebra::identity(net.sorts[i]);
+    out.relations[i * n + i] = Algebra::identity(out.sorts[i]);
   }
+}
+
+Network make_network(std::vector<Sort> sorts, std::string name) {
+  Network net;
+  reset_network(net, std::move(sorts), std::move(name));
+  return net;
+}
+
+void make_dense(const ConstraintList& list, Network& out) {
+  reset_network(out, list.sorts, list.name);
+  for (const Constraint& c : list.constraints) constrain(out, c.i, c.j, c.relation);
+}
+
+Network make_dense(const ConstraintList& list) {
+  Network net;
+  make_dense(list, net);
   return net;
 }
 

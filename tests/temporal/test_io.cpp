@@ -4,6 +4,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -439,6 +440,65 @@ TEST(IoValid, JsonSingleObjectIntersectsRepeatedPair) {
   EXPECT_EQ(net.sorts, (std::vector<Sort>{kP, kI, kI}));
   EXPECT_EQ(net.at(0, 1), rel_at(net, 0, 1, "d"));
   EXPECT_EQ(net.at(1, 0), rel_at(net, 1, 0, "di"));
+}
+
+// ------------------------------------------------- constraint lists, reuse
+
+TEST(IoLists, MadeDenseTheyEqualTheDenseReadersOnEveryDataFile) {
+  int files = 0, malformed = 0;
+  for (const char* dir : {"valid/", "malformed/", "../../regress/temporal/"}) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(kData + dir, ec)) {
+      const std::string path = entry.path().string();
+      const ListReadResult lists = read_network_file_lists(path);
+      const ReadResult dense = read_network_file(path);
+      ASSERT_EQ(lists.ok(), dense.ok()) << path;
+      if (!lists.ok()) {
+        EXPECT_EQ(lists.error.describe(), dense.error.describe());
+        ++malformed;
+        continue;
+      }
+      ASSERT_EQ(lists.networks.size(), dense.networks.size()) << path;
+      Network reused;  // one matrix for all, as the commands do
+      for (std::size_t k = 0; k < lists.networks.size(); ++k) {
+        make_dense(lists.networks[k], reused);
+        expect_same(dense.networks[k], reused);
+        EXPECT_EQ(check_invariants(reused), "") << path;
+      }
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 5);
+  EXPECT_GE(malformed, 15);
+}
+
+TEST(IoLists, ReusedMatrixKeepsItsStorageAndNothingStale) {
+  // A large all-interval network, then a smaller mixed one into the same
+  // matrix: no relation of the first may survive, and no fresh storage.
+  Network big = make_interval_network(40, "big");
+  for (int i = 0; i + 1 < 40; ++i) assign(big, i, i + 1, rel(big.pair(i, i + 1), "< m"));
+  ConstraintList small{"small", {kI, kP, kI, kP}, {}};
+  small.constraints.push_back({0, 1, rel(small.pair(0, 1), "si fi")});
+  small.constraints.push_back({2, 1, rel(small.pair(2, 1), "fi <")});
+  small.constraints.push_back({0, 1, rel(small.pair(0, 1), "fi >")});  // repeated: intersected
+  Network out = big;
+  const Relation* storage = out.relations.data();
+  make_dense(small, out);
+  EXPECT_EQ(out.relations.data(), storage);
+  expect_same(make_dense(small), out);
+  EXPECT_EQ(out.at(0, 1), rel_at(out, 0, 1, "fi"));
+  EXPECT_EQ(out.at(0, 3), Relation::universal(out.pair(0, 3)));
+  EXPECT_EQ(check_invariants(out), "");
+}
+
+TEST(IoLists, GqrErrorsAreTheSameAsTheDenseReaders) {
+  std::istringstream a("2 #x\n0 5 ( < )\n.\n"), b("2 #x\n0 5 ( < )\n.\n");
+  const ListReadResult lists = read_gqr_lists(a, "<memory>");
+  const ReadResult dense = read_gqr(b, "<memory>");
+  ASSERT_FALSE(lists.ok());
+  EXPECT_EQ(lists.error.describe(), dense.error.describe());
+  EXPECT_TRUE(lists.networks.empty());
+  EXPECT_EQ(lists.error.line, 2);
 }
 
 }  // namespace

@@ -36,13 +36,26 @@ struct ReadResult {
   [[nodiscard]] bool ok() const { return error.message.empty(); }
 };
 
-/// Largest network accepted from a file: n² relations are allocated.
+/// The same as constraint lists (network.hpp): what a command reads when it
+/// takes the networks one at a time. Invariant as ReadResult's.
+struct ListReadResult {
+  std::vector<ConstraintList> networks;
+  InputError error;
+  [[nodiscard]] bool ok() const { return error.message.empty(); }
+};
+
+/// Largest network accepted from a file: its dense form holds n² relations.
 inline constexpr int kMaxVariables = 20000;
 
-[[nodiscard]] ReadResult read_gqr(std::istream& in, std::string_view source);
-[[nodiscard]] ReadResult read_json(std::istream& in, std::string_view source);
+[[nodiscard]] ListReadResult read_gqr_lists(std::istream& in, std::string_view source);
+[[nodiscard]] ListReadResult read_json_lists(std::istream& in, std::string_view source);
 /// Reads a file, choosing the format by content: JSON when the first
 /// non-blank character is '{' or '['.
+[[nodiscard]] ListReadResult read_network_file_lists(const std::string& path);
+
+/// The same, each network made dense.
+[[nodiscard]] ReadResult read_gqr(std::istream& in, std::string_view source);
+[[nodiscard]] ReadResult read_json(std::istream& in, std::string_view source);
 [[nodiscard]] ReadResult read_network_file(const std::string& path);
 
 void write_gqr(std::ostream& out, const Network& net);
