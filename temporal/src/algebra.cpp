@@ -262,73 +262,59 @@ void Algebra::derive_subclasses() const {
       projection[r] = static_cast<std::uint16_t>(bits);
     }
 
-    // Pointisable: equal to the conjunction of its projections onto the
-    // comparisons of each endpoint pair.
-    auto& point = pointisable_[static_cast<std::size_t>(p)];
-    point.assign(static_cast<std::size_t>(all + 1U), 0);
-    for (unsigned r = 0; r <= all; ++r) {
-      unsigned hull = all;
-      for (const auto& [i, j] : kPairs) {
-        auto sign = [&, i = i, j = j](int b) {  // clang < 16 cannot capture structured bindings
-          const auto& v = reps[static_cast<std::size_t>(b)];
-          const auto a = v[static_cast<std::size_t>(i)], c = v[static_cast<std::size_t>(j)];
-          return (a > c) - (a < c) + 1;
-        };
-        unsigned signs = 0;  // bit s: sign s occurs in r
-        for (int b = 0; b < n; ++b) {
-          if (((r >> b) & 1U) != 0) signs |= 1U << sign(b);
-        }
-        for (int b = 0; b < n; ++b) {
-          if (((signs >> sign(b)) & 1U) == 0) hull &= ~(1U << b);
-        }
-      }
-      point[r] = hull == r ? 1 : 0;
-    }
   }
 }
 
-void Algebra::derive_splits() const {
-  for (int p = 0; p < 4; ++p) {
-    const SortPair pair = pair_of(p);
-    const unsigned all = (1U << basic_count(pair)) - 1U;
-    const auto& horn = ord_horn_[static_cast<std::size_t>(p)];
-    auto& offsets = split_offset_[static_cast<std::size_t>(p)];
-    auto& pieces = split_pieces_[static_cast<std::size_t>(p)];
-    offsets.assign(static_cast<std::size_t>(all + 2U), 0);
-    for (unsigned r = 0; r <= all; ++r) {
-      offsets[r] = static_cast<std::uint32_t>(pieces.size());
-      const std::size_t begin = pieces.size();
-      // Greedy cover: take the ORD-Horn subset of r that covers most of what
-      // is still uncovered (the larger on ties), until r is covered.
-      unsigned uncovered = r;
-      while (uncovered != 0) {
-        unsigned best = 0;
-        int best_new = -1, best_size = -1;
-        for (unsigned sub = r; sub != 0; sub = (sub - 1U) & r) {
-          if (horn[sub] == 0) continue;
-          const int gained = std::popcount(sub & uncovered);
-          const int size = std::popcount(sub);
-          if (gained > best_new || (gained == best_new && size > best_size)) {
-            best = sub;
-            best_new = gained;
-            best_size = size;
-          }
-        }
-        pieces.push_back(Relation{static_cast<std::uint16_t>(best)});
-        uncovered &= ~best;
-      }
-      std::stable_sort(pieces.begin() + static_cast<std::ptrdiff_t>(begin), pieces.end(),
-                       [](Relation a, Relation b) { return a.size() > b.size(); });
+bool Algebra::is_pointisable(Relation rel, SortPair pair) const {
+  // Equal to the conjunction of its projections onto the comparisons of each
+  // endpoint pair: the basic relations whose every comparison occurs in rel.
+  constexpr std::array<std::array<int, 2>, 6> kPairs{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+  const int n = basic_count(pair);
+  const auto reps = representatives(pair);
+  const unsigned r = rel.bits;
+  unsigned hull = (1U << n) - 1U;
+  for (const auto& [i, j] : kPairs) {
+    auto sign = [&, i = i, j = j](int b) {  // clang < 16 cannot capture structured bindings
+      const auto& v = reps[static_cast<std::size_t>(b)];
+      const auto a = v[static_cast<std::size_t>(i)], c = v[static_cast<std::size_t>(j)];
+      return (a > c) - (a < c) + 1;
+    };
+    unsigned signs = 0;  // bit s: sign s occurs in r
+    for (int b = 0; b < n; ++b) {
+      if (((r >> b) & 1U) != 0) signs |= 1U << sign(b);
     }
-    offsets[all + 1U] = static_cast<std::uint32_t>(pieces.size());
+    for (int b = 0; b < n; ++b) {
+      if (((signs >> sign(b)) & 1U) == 0) hull &= ~(1U << b);
+    }
   }
+  return hull == r;
 }
 
-std::span<const Relation> Algebra::ord_horn_split(Relation rel, SortPair pair) const {
-  search_tables();
-  const auto& offsets = split_offset_[static_cast<std::size_t>(pair.index())];
-  const auto& pieces = split_pieces_[static_cast<std::size_t>(pair.index())];
-  return {pieces.data() + offsets[rel.bits], pieces.data() + offsets[rel.bits + 1U]};
+std::vector<Relation> Algebra::ord_horn_split(Relation rel, SortPair pair) const {
+  const auto& horn = search_tables().ord_horn_[static_cast<std::size_t>(pair.index())];
+  const unsigned r = rel.bits;
+  std::vector<Relation> pieces;
+  // Greedy cover: take the ORD-Horn subset of r that covers most of what is
+  // still uncovered (the larger on ties), until r is covered.
+  unsigned uncovered = r;
+  while (uncovered != 0) {
+    unsigned best = 0;
+    int best_new = -1, best_size = -1;
+    for (unsigned sub = r; sub != 0; sub = (sub - 1U) & r) {
+      if (horn[sub] == 0) continue;
+      const int gained = std::popcount(sub & uncovered);
+      const int size = std::popcount(sub);
+      if (gained > best_new || (gained == best_new && size > best_size)) {
+        best = sub;
+        best_new = gained;
+        best_size = size;
+      }
+    }
+    pieces.push_back(Relation{static_cast<std::uint16_t>(best)});
+    uncovered &= ~best;
+  }
+  std::stable_sort(pieces.begin(), pieces.end(), [](Relation x, Relation y) { return x.size() > y.size(); });
+  return pieces;
 }
 
 std::vector<Relation> Algebra::basics_most_generic_first(Relation rel, SortPair pair) const {

@@ -397,8 +397,7 @@ bool Search::pick_ord_horn_split(Frame& frame) {
   }
   if (!found) return false;
   const SortPair pair = net_.pair(frame.i, frame.j);
-  const auto split = alg_.ord_horn_split(net_.at(frame.i, frame.j), pair);
-  frame.pieces.assign(split.begin(), split.end());
+  frame.pieces = alg_.ord_horn_split(net_.at(frame.i, frame.j), pair);
   std::stable_sort(frame.pieces.begin(), frame.pieces.end(), [&](Relation a, Relation b) {
     return alg_.composition_weight(a, pair) > alg_.composition_weight(b, pair);
   });

@@ -8,7 +8,6 @@
 #include <array>
 #include <cstdint>
 #include <mutex>
-#include <span>
 #include <vector>
 
 #include "coba/temporal/relation.hpp"
@@ -64,12 +63,14 @@ class Algebra {
   }
   /// Membership in the pointisable class: relations equal to the conjunction
   /// of their projections onto endpoint pairs.
-  [[nodiscard]] bool is_pointisable(Relation rel, SortPair pair) const {
-    return search_tables().pointisable_[static_cast<std::size_t>(pair.index())][rel.bits] != 0;
-  }
+  /// (Computed on each call: only tests and reports ask.)
+  [[nodiscard]] bool is_pointisable(Relation rel, SortPair pair) const;
   /// A small cover of `rel` by ORD-Horn relations (each a subset of rel),
   /// largest first. {rel} itself when rel is ORD-Horn; empty for ∅.
-  [[nodiscard]] std::span<const Relation> ord_horn_split(Relation rel, SortPair pair) const;
+  /// Computed on each call, in time 2^|rel| per piece: a search asks once per
+  /// branching, and a table of all 4 × 8192 took 5 ms to derive, paid by
+  /// every process that searches.
+  [[nodiscard]] std::vector<Relation> ord_horn_split(Relation rel, SortPair pair) const;
 
   /// How little a relation constrains: the summed sizes of the compositions
   /// of its basic relations with every basic relation (a larger weight leaves
@@ -120,15 +121,11 @@ class Algebra {
   void derive_compositions();
   void derive_converses();
   // The tables only reasoning beyond path consistency needs (subclasses,
-  // projections, weights, splits) are derived on first use, so `coba temporal
-  // pc` does not pay for them.
+  // projections, weights) are derived on first use, so `coba temporal pc`
+  // does not pay for them.
   void derive_subclasses() const;
-  void derive_splits() const;
   const Algebra& search_tables() const {
-    std::call_once(search_once_, [this] {
-      derive_subclasses();
-      derive_splits();
-    });
+    std::call_once(search_once_, [this] { derive_subclasses(); });
     return *this;
   }
 
@@ -141,11 +138,8 @@ class Algebra {
   std::array<std::vector<Relation>, 4> converse_;           // [pair][bits]
   mutable std::once_flag search_once_;
   mutable std::array<std::vector<std::uint8_t>, 4> ord_horn_;     // [pair][bits]
-  mutable std::array<std::vector<std::uint8_t>, 4> pointisable_;  // [pair][bits]
   mutable std::array<std::vector<std::uint16_t>, 4> projection_;  // [pair][bits]
   mutable std::array<std::vector<int>, 4> weight_;                // [pair][bits]
-  mutable std::array<std::vector<std::uint32_t>, 4> split_offset_;  // [pair][bits], size+1
-  mutable std::array<std::vector<Relation>, 4> split_pieces_;
   mutable std::array<std::array<int, 13>, 4> dimension_{};
   bool universal_absorbs_ = false;
 };
