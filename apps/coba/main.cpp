@@ -1,35 +1,18 @@
-// coba: the command-line tool.
-#include <exception>
-#include <iostream>
+// coba: the command-line tool's front. It runs the light commands itself and
+// execs coba-full (full_main.cpp) for everything else; see dispatch.hpp.
+#include <array>
 
+#include "coba/app.hpp"
 #include "coba/commands.hpp"
-#include "coba/version.hpp"
+#include "coba/dispatch.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"coba: temporal constraint networks and verified multi-robot task allocation"};
-  app.set_version_flag("--version", std::string("coba ") + coba::kVersion);
-  app.require_subcommand(1);
+  // Those that need neither the solvers (CBC, Ipopt) nor the simulation (NLopt).
+  constexpr std::array<coba::apps::AddCommands, 5> light_commands{
+      coba::apps::add_temporal_commands, coba::apps::add_proof_commands, coba::apps::add_check_commands,
+      coba::apps::add_gen_commands, coba::apps::add_verify_commands};
   int exit_code = coba::apps::kExitOk;
-  coba::apps::add_temporal_commands(app, exit_code);
-  coba::apps::add_proof_commands(app, exit_code);
-  coba::apps::add_check_commands(app, exit_code);
-  coba::apps::add_gen_commands(app, exit_code);
-  coba::apps::add_solve_commands(app, exit_code);
-  coba::apps::add_verify_commands(app, exit_code);
-  coba::apps::add_repair_commands(app, exit_code);
-  coba::apps::add_sim_commands(app, exit_code);
-  coba::apps::add_sweep_commands(app, exit_code);
-  coba::apps::add_tune_commands(app, exit_code);
-  coba::apps::add_allocate_commands(app, exit_code);
-  coba::apps::add_gap_commands(app, exit_code);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : coba::apps::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "coba: internal error: " << e.what() << '\n';
-    return coba::apps::kExitInternal;
-  }
-  return exit_code;
+  const auto app = coba::apps::make_app(light_commands, exit_code);
+  if (!coba::apps::handles_in_process(*app, argc, argv)) return coba::apps::exec_full_executable(argv);
+  return coba::apps::run_app(*app, argc, argv, exit_code);
 }

@@ -18,8 +18,10 @@ std::string InputError::describe() const {
 
 namespace {
 
-std::vector<std::string_view> tokens_of(std::string_view line) {
-  std::vector<std::string_view> out;
+// Both fill `out` (cleared first): the reader keeps one buffer of each for
+// all lines instead of allocating two vectors per line.
+void tokens_of(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t pos = 0;
   while (pos < line.size()) {
     while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t' || line[pos] == '\r')) ++pos;
@@ -29,7 +31,6 @@ std::vector<std::string_view> tokens_of(std::string_view line) {
     out.push_back(line.substr(pos, end - pos));
     pos = end;
   }
-  return out;
 }
 
 bool parse_index(std::string_view token, long long& value) {
@@ -39,8 +40,8 @@ bool parse_index(std::string_view token, long long& value) {
 }
 
 // Splits "( < m )" and also the compact GQR spellings "(<" or "m)".
-std::vector<std::string_view> relation_tokens(const std::vector<std::string_view>& tokens, std::size_t from) {
-  std::vector<std::string_view> out;
+void relation_tokens(const std::vector<std::string_view>& tokens, std::size_t from, std::vector<std::string_view>& out) {
+  out.clear();
   for (std::size_t t = from; t < tokens.size(); ++t) {
     std::string_view tok = tokens[t];
     if (tok.size() > 1 && tok.front() == '(') {
@@ -54,7 +55,6 @@ std::vector<std::string_view> relation_tokens(const std::vector<std::string_view
     }
     out.push_back(tok);
   }
-  return out;
 }
 
 class GqrReader {
@@ -65,7 +65,8 @@ class GqrReader {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_no_;
-      const auto tokens = tokens_of(line);
+      tokens_of(line, tokens_);
+      const auto& tokens = tokens_;
       if (tokens.empty() || tokens[0].front() == '%') continue;
       if (!open_ ? !header(tokens, line) : !body(tokens)) return std::move(result_);
     }
@@ -176,7 +177,8 @@ class GqrReader {
       fail("a constraint must relate two distinct variables, found " + std::to_string(i) + " and " + std::to_string(j));
       return false;
     }
-    const auto rel_tokens = relation_tokens(tokens, 2);
+    relation_tokens(tokens, 2, rel_tokens_);
+    const auto& rel_tokens = rel_tokens_;
     if (rel_tokens.empty() || rel_tokens.front() != "(") {
       fail("expected '(' to open the relation after \"" + std::to_string(i) + " " + std::to_string(j) + "\"");
       return false;
@@ -216,6 +218,7 @@ class GqrReader {
   std::istream& in_;
   ListReadResult result_;
   ConstraintList current_;
+  std::vector<std::string_view> tokens_, rel_tokens_;  // of the current line
   bool open_ = false;
   bool seen_constraint_ = false;
   int line_no_ = 0;

@@ -14,6 +14,19 @@ constexpr std::array<Names, 4> kNames{{
     {"<", "=", ">"},
 }};
 
+constexpr unsigned name_key(std::string_view name) {
+  return static_cast<unsigned>(static_cast<unsigned char>(name[0])) |
+         (name.size() > 1 ? static_cast<unsigned>(static_cast<unsigned char>(name[1])) << 8U : 0U);
+}
+
+constexpr std::array<std::array<unsigned, 13>, 4> kNameKeys = [] {
+  std::array<std::array<unsigned, 13>, 4> keys{};
+  for (std::size_t p = 0; p < 4; ++p) {
+    for (std::size_t k = 0; k < 13; ++k) keys[p][k] = kNames[p][k].empty() ? 0U : name_key(kNames[p][k]);
+  }
+  return keys;
+}();
+
 }  // namespace
 
 std::string_view basic_name(SortPair pair, int basic) {
@@ -21,12 +34,16 @@ std::string_view basic_name(SortPair pair, int basic) {
 }
 
 std::optional<int> parse_basic(SortPair pair, std::string_view name) {
-  if (name == "b") name = "<";
-  else if (name == "bi") name = ">";
-  else if (name == "eq") name = "=";
-  const auto& names = kNames[static_cast<std::size_t>(pair.index())];
+  // Every name has one or two characters: compared as one 16-bit key (the
+  // reader meets a name per relation of every constraint line).
+  if (name.empty() || name.size() > 2) return std::nullopt;
+  unsigned wanted = name_key(name);
+  if (wanted == name_key("b")) wanted = name_key("<");  // GQR's aliases
+  else if (wanted == name_key("bi")) wanted = name_key(">");
+  else if (wanted == name_key("eq")) wanted = name_key("=");
+  const auto& keys = kNameKeys[static_cast<std::size_t>(pair.index())];
   for (int k = 0; k < basic_count(pair); ++k) {
-    if (names[static_cast<std::size_t>(k)] == name) return k;
+    if (keys[static_cast<std::size_t>(k)] == wanted) return k;
   }
   return std::nullopt;
 }

@@ -9,3 +9,9 @@ coba_test(test_gap_cli SOURCES test_gap_cli.cpp ${PROJECT_SOURCE_DIR}/apps/coba/
 target_include_directories(test_gap_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(test_gap_cli PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
 add_dependencies(test_gap_cli coba)
+# The front `coba` and the full executable it execs (apps/coba/dispatch.hpp).
+coba_test(test_dispatch SOURCES test_dispatch.cpp)
+target_compile_definitions(test_dispatch PRIVATE COBA_EXE="$<TARGET_FILE:coba>" COBA_FULL_EXE="$<TARGET_FILE:coba-full>"
+  COBA_FULL_EXE_NAME="$<TARGET_FILE_NAME:coba-full>"
+  COBA_LIBEXEC_FROM_BINDIR="$<TARGET_PROPERTY:coba,COBA_LIBEXEC_FROM_BINDIR>")
+add_dependencies(test_dispatch coba)

@@ -19,3 +19,22 @@ execute_process(COMMAND ${SCRATCH}/build/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "the consumer gave a wrong answer")
 endif()
+
+# The installed front runs the light commands itself and execs the installed
+# full executable (libexec/coba/) for the rest; moved elsewhere, the tree still
+# works, since the front finds it relative to bin/.
+file(RENAME ${SCRATCH}/prefix ${SCRATCH}/moved-prefix)
+set(front ${SCRATCH}/moved-prefix/bin/coba)
+execute_process(COMMAND ${front} --version RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT out MATCHES "^coba ")
+  message(FATAL_ERROR "installed coba --version: exit ${rc}\n${out}${err}")
+endif()
+execute_process(COMMAND ${front} --help RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT out MATCHES "\n  solve " OR NOT out MATCHES "\n  temporal ")
+  message(FATAL_ERROR "installed coba --help does not list solve and temporal (exit ${rc}):\n${out}${err}")
+endif()
+execute_process(COMMAND ${front} solve ${SOURCE_DIR}/data/examples/fig3/instance.json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT out MATCHES "optimal, cost 240")
+  message(FATAL_ERROR "installed coba solve, through the front: exit ${rc}\n${out}${err}")
+endif()
