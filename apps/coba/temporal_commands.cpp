@@ -39,6 +39,7 @@ struct SolveCommandOptions {
   bool no_local_search = false;
   int threads = 2;
   bool no_restarts = false;
+  std::uint64_t restart_unit = SolveOptions{}.restart_unit;
   std::string scope = "chordal";
 };
 
@@ -160,6 +161,7 @@ int run_solve(const SolveCommandOptions& opt) {
   options.local_search = !opt.no_local_search;
   options.threads = opt.threads;
   options.restarts = !opt.no_restarts;
+  options.restart_unit = opt.restart_unit;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
   Network input;
   for (const auto& [file, list] : nets) {
@@ -266,12 +268,15 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
   sv->add_option("--node-limit", solve_opt->node_limit, "Stop with 'unknown' after this many search nodes (0: none)");
   sv->add_option("--time-limit", solve_opt->time_limit, "Stop with 'unknown' after this many seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
-  sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not try min-conflicts local search before and between restarts");
+  sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not run min-conflicts local search (it joins at the first restart or after 20 ms)");
   sv->add_option("--threads", solve_opt->threads,
                  "2: the local search runs in its own thread beside the tree search; 1: they take turns in one")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
+  sv->add_option("--restart-unit", solve_opt->restart_unit, "Backtracks per unit of the Luby restart schedule")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   sv->add_option("--scope", solve_opt->scope, "Triangles revised in search: chordal (partial path consistency) or complete")
       ->check(CLI::IsMember({"chordal", "complete"}))
       ->capture_default_str();

@@ -192,11 +192,6 @@ std::uint64_t luby(std::uint64_t i) {
   }
 }
 
-// Backtracks. Short runs: each restart hands the next descent the local
-// search's newest configuration as phases (A(500, 9.5, 6.5): 16 solved the
-// five networks in 23 s of CPU, 64 in 27 s).
-constexpr std::uint64_t kRestartUnit = 16;
-
 class Search {
  public:
   Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
@@ -227,7 +222,6 @@ class Search {
     const auto begin = std::chrono::steady_clock::now();
     const bool found = local_->run(moves, seconds);
     local_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    result.stats.local_search_moves = local_->moves();
     if (!found) return false;
     std::vector<Endpoints> endpoints = local_->solution();
     if (!satisfies(guide_, endpoints)) return false;
@@ -236,6 +230,10 @@ class Search {
     result.stats.found_by_local_search = true;
     return true;
   }
+  // Sets the local search up at the root closure (net_ must be at the root)
+  // and gives it its first budget, in this thread or (threads >= 2) in the
+  // worker; true when it realised the network here.
+  bool join_local_search(SolveResult& result);
   bool pick_ord_horn_split(Frame& frame);
   // Phases (edge i < j, row-major): the part of the label a solution is
   // believed to use — first the basic relation of the local search's last
@@ -258,15 +256,20 @@ class Search {
     std::mutex mutex;                // guards latest and fresh
     std::vector<Endpoints> latest;
     bool fresh = false;
+    std::atomic<bool> published{false};  // set once the first configuration is in `latest`
   };
   static constexpr std::uint64_t kPublishMoves = 1U << 12;
-  void start_worker();
+  // Starts the worker; its first configuration comes after `first_moves`.
+  void start_worker(std::uint64_t first_moves);
   void stop_worker();
   // True when the worker realised the network (endpoints then in `result`).
   bool worker_found(SolveResult& result);
   void phases_from_worker();
   std::unique_ptr<Portfolio> portfolio_;
   bool worker_checked_ = false;
+  // Until the worker's first configuration: the tree search runs without
+  // phases, and restarts to take them when they come.
+  bool awaiting_first_phases_ = false;
   enum class Pick { Split, Realised, Refuted };
   Pick pick_basic_split(Frame& frame, SolveResult& result);
 
@@ -274,11 +277,15 @@ class Search {
   Network guide_;  // every pair the first closure constrains, with its label: the local search's network
   std::unique_ptr<LocalSearch> local_;
   double local_seconds_ = 0.0;
-  // The local search's share of the time: it makes four moves per
-  // constrained pair first, then runs at each restart until it has had this
+  // The local search's share of the time (one thread): once joined it makes
+  // four moves per constrained pair, then runs at each restart until it has had this
   // fraction of the time. Half: with breakout weights it is what finds most
   // solutions of large tight networks, and the search follows its phases.
   static constexpr double kLocalShare = 0.5;
+  static constexpr double kLocalSearchDelay = 0.02;  // seconds
+  [[nodiscard]] double seconds_since_start() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   SolveOptions options_;
   ProofTracer* tracer_;
   PathConsistency pc_;
@@ -304,20 +311,25 @@ class Search {
   std::thread worker_;  // last: joined (by stop_worker) before anything it uses goes
 };
 
-void Search::start_worker() {
+void Search::start_worker(std::uint64_t first_moves) {
   portfolio_ = std::make_unique<Portfolio>();
-  worker_ = std::thread([this, p = portfolio_.get()] {
+  worker_ = std::thread([this, p = portfolio_.get(), first_moves] {
+    std::uint64_t moves = first_moves;
     while (!p->stop.load(std::memory_order_relaxed)) {
-      const bool done = local_->run(kPublishMoves, 0.0, &p->stop);
+      const bool done = local_->run(moves, 0.0, &p->stop);
+      moves = kPublishMoves;
       std::vector<Endpoints> ends = local_->solution();
       if (done) {
         p->solution = std::move(ends);
         p->found.store(true, std::memory_order_release);
         return;
       }
-      const std::lock_guard<std::mutex> lock(p->mutex);
-      p->latest = std::move(ends);
-      p->fresh = true;
+      {
+        const std::lock_guard<std::mutex> lock(p->mutex);
+        p->latest = std::move(ends);
+        p->fresh = true;
+      }
+      p->published.store(true, std::memory_order_release);
     }
   });
 }
@@ -336,6 +348,33 @@ bool Search::worker_found(SolveResult& result) {
   result.endpoints = portfolio_->solution;
   result.stats.found_by_local_search = true;
   return true;
+}
+
+bool Search::join_local_search(SolveResult& result) {
+  // Min-conflicts with breakout weights over every pair the closure
+  // constrains: the input's pairs with their closed labels and the implied
+  // relations of the closure (fill edges in a chordal scope). The implied
+  // ones make each move dearer but guide it far better on tight networks
+  // (A(500, 9.5, 6.5): 8 of 10 found within 2M moves, against 4 over the
+  // input's pairs alone). It can only ever find solutions.
+  guide_ = make_network(net_.sorts, net_.name);
+  for (int i = 0; i < net_.size(); ++i) {
+    for (int j = i + 1; j < net_.size(); ++j) {
+      if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
+    }
+  }
+  local_ = std::make_unique<LocalSearch>(guide_);
+  const std::uint64_t first_moves = 4 * local_->pairs();
+  if (options_.threads >= 2) {
+    // The tree search goes on; the local search's first configuration
+    // restarts it with its phases.
+    start_worker(first_moves);
+    awaiting_first_phases_ = options_.restarts;
+    return false;
+  }
+  if (try_local_search(first_moves, 0.0, result)) return true;
+  phases_from_local_search();
+  return false;
 }
 
 void Search::phases_from_worker() {
@@ -494,37 +533,33 @@ SolveResult Search::run() {
   result.stats.split_edges = candidates_.size();
   result.stats.scope_edges = pc_.scope_edges();
   phase_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), Relation{});
-  if (!candidates_.empty() && options_.local_search) {
-    // Min-conflicts with breakout weights over every pair the closure
-    // constrains: the input's pairs with their closed labels and the
-    // implied relations of the closure (fill edges in a chordal scope). The
-    // implied ones make each move dearer but guide it far better on tight
-    // networks (A(500, 9.5, 6.5): 8 of 10 found within 2M moves, against 4
-    // over the input's pairs alone). It gets a budget now and more at every
-    // restart, and it can only ever find solutions.
-    guide_ = make_network(net_.sorts, net_.name);
-    for (int i = 0; i < net_.size(); ++i) {
-      for (int j = i + 1; j < net_.size(); ++j) {
-        if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
-      }
-    }
-    local_ = std::make_unique<LocalSearch>(guide_);
-    if (try_local_search(4 * local_->pairs(), 0.0, result)) return finish(SolveStatus::Consistent);
-    phases_from_local_search();
-    // Two threads: from here on the local search runs beside the tree search
-    // (starting it before the first budget gave A(500) worse first phases:
-    // median 11.6 s against 9.2 s).
-    if (options_.threads >= 2) start_worker();
-  }
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
   pc_.set_trail(true);
   const std::size_t root_mark = pc_.mark();
   // Restarts after a Luby sequence of backtrack budgets: the conflict weights
   // learnt so far steer the next descent; the growing budgets keep it complete.
+  const std::uint64_t unit = std::max<std::uint64_t>(options_.restart_unit, 1);
   std::uint64_t luby_index = 1;
-  std::uint64_t budget = kRestartUnit * luby(luby_index);
+  std::uint64_t budget = unit * luby(luby_index);
   std::uint64_t backtracks_at_restart = 0;
+  auto restart_to_root = [&] {
+    pc_.undo(root_mark);
+    frames_.clear();
+    if (tracer_ != nullptr) tracer_->restart();
+    ++result.stats.restarts;
+    backtracks_at_restart = result.stats.backtracks;
+  };
+  // The local search joins at the first restart or once the search has run
+  // kLocalSearchDelay, whichever comes first: most small networks are
+  // decided sooner, and for them it only costs (A(100, 9.5, 6.5) x5: 139 ms
+  // of solving with it from the start in one thread, 65 ms without; in a
+  // thread of its own it still slowed the tree search by a third), while
+  // planted n = 1000 networks, which it realises in 0.15 s, would wait
+  // seconds for a restart.
+  const bool wants_local_search = options_.local_search && !candidates_.empty();
+  // Without restarts there is one descent: the local search starts with it.
+  if (wants_local_search && !options_.restarts && join_local_search(result)) return finish(SolveStatus::Consistent);
 
   for (;;) {
     // At a consistent node: open the next split, or realise and stop.
@@ -550,6 +585,21 @@ SolveResult Search::run() {
       }
       if (worker_found(result)) return finish(SolveStatus::Consistent);
       if (limit_reached(result)) return finish(SolveStatus::Unknown);
+      if (!local_ && wants_local_search && options_.restarts && seconds_since_start() >= kLocalSearchDelay) {
+        // The local search works on the root closure: back to the root, and
+        // descend again (in one thread, guided by its phases).
+        restart_to_root();
+        if (join_local_search(result)) return finish(SolveStatus::Consistent);
+        break;
+      }
+      if (awaiting_first_phases_ && portfolio_->published.load(std::memory_order_acquire)) {
+        // The local search's first configuration: descend again, guided by
+        // it (the Luby budget is not advanced: this restart is not a failure's).
+        awaiting_first_phases_ = false;
+        restart_to_root();
+        phases_from_worker();
+        break;
+      }
       pc_.undo(top.mark);
       const Relation piece = top.pieces[top.next++];
       ++result.stats.nodes;
@@ -566,13 +616,11 @@ SolveResult Search::run() {
       conflicts_[static_cast<std::size_t>(outcome.empty_j)] += 1.0;
       if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
       if (options_.restarts && result.stats.backtracks - backtracks_at_restart >= budget) {
-        pc_.undo(root_mark);
-        frames_.clear();
-        if (tracer_ != nullptr) tracer_->restart();
-        ++result.stats.restarts;
-        backtracks_at_restart = result.stats.backtracks;
-        budget = kRestartUnit * luby(++luby_index);
-        if (portfolio_) {
+        restart_to_root();
+        budget = unit * luby(++luby_index);
+        if (!local_ && wants_local_search) {
+          if (join_local_search(result)) return finish(SolveStatus::Consistent);
+        } else if (portfolio_) {
           phases_from_worker();
         } else if (local_) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -134,23 +134,55 @@ RC_GTEST_PROP(LocalSearchProperty, FoundMeansSatisfied, ()) {
 }
 
 TEST(Solve, LocalSearchOnAndOffGiveTheSameAnswers) {
-  int by_local_search = 0;  // planted networks this size are the local search's (its first budget)
+  // By default the local search joins at the first restart or after 20 ms,
+  // so networks this small are mostly the tree search's; without restarts it
+  // starts with the one descent, and planted networks are then its (its
+  // first budget).
+  int by_local_search = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const Network net = seed % 2 == 0 ? planted_network({60, 9.5, 6.5, seed}, "p") : random_network({40, 9.5, 6.5, seed}, "a");
-    SolveOptions off;
+    SolveOptions off, from_the_start;
     off.local_search = false;
-    const SolveResult with = solve(net), without = solve(net, off);
+    from_the_start.restarts = false;
+    const SolveResult with = solve(net), without = solve(net, off), early = solve(net, from_the_start);
     ASSERT_EQ(with.status, without.status) << "seed " << seed;
+    ASSERT_EQ(early.status, without.status) << "seed " << seed;
     ASSERT_FALSE(without.stats.found_by_local_search) << "seed " << seed;
-    if (with.stats.found_by_local_search) {
-      ++by_local_search;
-      ASSERT_EQ(with.status, SolveStatus::Consistent) << "seed " << seed;
+    for (const SolveResult* result : {&with, &early}) {
+      if (result->stats.found_by_local_search) {
+        ASSERT_EQ(result->status, SolveStatus::Consistent) << "seed " << seed;
+      }
+      if (result->status == SolveStatus::Consistent) {
+        ASSERT_TRUE(satisfies(net, result->endpoints)) << "seed " << seed;
+      }
     }
-    if (with.status == SolveStatus::Consistent) {
-      ASSERT_TRUE(satisfies(net, with.endpoints));
-    }
+    if (early.stats.found_by_local_search) ++by_local_search;
   }
   EXPECT_GT(by_local_search, 0);
+}
+
+TEST(Solve, LocalSearchJoiningAtTheFirstRestartGivesTheSameAnswers) {
+  // A restart after every backtrack: the local search joins (in this thread,
+  // or in its own) at the first one, from the root closure.
+  int joined = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Network net = random_network({50, 9.5, 6.5, seed}, "a");
+    SolveOptions off;
+    off.local_search = false;
+    const SolveResult reference = solve(net, off);
+    for (const int threads : {1, 2}) {
+      SolveOptions eager;
+      eager.restart_unit = 1;
+      eager.threads = threads;
+      const SolveResult result = solve(net, eager);
+      ASSERT_EQ(result.status, reference.status) << "seed " << seed << ", threads " << threads;
+      if (result.status == SolveStatus::Consistent) {
+        ASSERT_TRUE(satisfies(net, result.endpoints)) << "seed " << seed << ", threads " << threads;
+      }
+      if (result.stats.restarts > 0 && result.stats.local_search_moves > 0) ++joined;
+    }
+  }
+  EXPECT_GT(joined, 0);
 }
 
 TEST(Solve, PortfolioThreadGivesTheSameAnswers) {

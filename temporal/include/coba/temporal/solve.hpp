@@ -34,8 +34,13 @@ struct SolveOptions {
   /// Restart the search on a Luby schedule of backtracks (keeping what the
   /// conflicts taught the variable order). Complete either way.
   bool restarts = true;
-  /// Try min-conflicts local search for a realisation before searching
-  /// (local_search.hpp); it can only find solutions, never refute.
+  /// Backtracks per unit of the Luby schedule (>= 1).
+  std::uint64_t restart_unit = 64;
+  /// Min-conflicts local search for a realisation (local_search.hpp),
+  /// working on the root closure; it can only find solutions, never refute.
+  /// It joins at the first restart or once the search has run 20 ms,
+  /// whichever comes first (without restarts: at once), so networks the tree
+  /// search decides quickly do not pay for it.
   bool local_search = true;
   /// 1: the local search and the tree search take turns in one thread (the
   /// local search gets half the time). 2 or more: the local search runs in a
