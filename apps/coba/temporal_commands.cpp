@@ -39,6 +39,7 @@ struct SolveCommandOptions {
   bool no_local_search = false;
   int threads = 2;
   bool no_restarts = false;
+  bool no_nogoods = false;
   std::uint64_t restart_unit = SolveOptions{}.restart_unit;
   std::string scope = "chordal";
 };
@@ -161,6 +162,7 @@ int run_solve(const SolveCommandOptions& opt) {
   options.local_search = !opt.no_local_search;
   options.threads = opt.threads;
   options.restarts = !opt.no_restarts;
+  options.nogoods = !opt.no_nogoods;
   options.restart_unit = opt.restart_unit;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
   Network input;
@@ -178,10 +180,10 @@ int run_solve(const SolveCommandOptions& opt) {
       const char* verdict = result.status == SolveStatus::Consistent ? "true"
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
-                 "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
+                 "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"nogoods\": {}, \"nogood_prunings\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
                  "\"basic_splits\": {}, \"local_search_moves\": {}, \"found_by_local_search\": {}, \"revisions\": {}{}}}\n",
                  json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
-                 s.backtracks, s.restarts, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.found_by_local_search, s.pc.revisions,
+                 s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.found_by_local_search, s.pc.revisions,
                  result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
     } else {
       const char* verdict = result.status == SolveStatus::Consistent ? "1"
@@ -191,9 +193,9 @@ int run_solve(const SolveCommandOptions& opt) {
     std::fflush(stdout);  // a line per network as soon as it is decided
     if (opt.stats) {
       fmt::print(std::cerr,
-                 "nodes: {}\nbacktracks: {}\nrestarts: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
+                 "nodes: {}\nbacktracks: {}\nrestarts: {}\nnogoods: {}\nnogood_prunings: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
                  "local_search_moves: {}\nfound_by_local_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
-                 s.nodes, s.backtracks, s.restarts, s.split_edges, s.realisation_attempts, s.basic_splits, s.local_search_moves,
+                 s.nodes, s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.realisation_attempts, s.basic_splits, s.local_search_moves,
                  s.found_by_local_search ? 1 : 0, s.pc.edges_processed,
                  s.pc.revisions, s.seconds);
     }
@@ -274,6 +276,7 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
+  sv->add_flag("--no-nogoods", solve_opt->no_nogoods, "Do not learn nogoods at restarts (they are never used with --proof)");
   sv->add_option("--restart-unit", solve_opt->restart_unit, "Backtracks per unit of the Luby restart schedule")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));

@@ -1,6 +1,7 @@
 #include "coba/temporal/solve.hpp"
 
 #include "coba/temporal/local_search.hpp"
+#include "nogood_store.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -307,6 +308,18 @@ class Search {
     bump(outcome.empty_via, outcome.empty_j);
   }
   std::vector<Frame> frames_;
+
+  // Nogoods learnt at restarts (nogood_store.hpp); null when not learning.
+  std::unique_ptr<detail::NogoodStore> nogoods_;
+  std::vector<detail::NogoodConsequence> fired_;
+  // Cap on the conditions stored (memory): beyond it no nogood is added.
+  static constexpr std::size_t kMaxNogoodConditions = std::size_t{1} << 22;
+  // Before a restart: one nogood per frame of the path that has refuted pieces.
+  void record_nogoods(std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>>& out) const;
+  // Applies the nogoods completed by the changes on the trail from `from` on
+  // (and by their own consequences), to a fixpoint.
+  PcOutcome apply_nogoods(std::size_t from, SolveStats& stats);
+
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::thread worker_;  // last: joined (by stop_worker) before anything it uses goes
 };
@@ -509,6 +522,44 @@ Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
   }
 }
 
+void Search::record_nogoods(
+    std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>>& out) const {
+  // The top frame's pieces before `next` are all refuted (a restart comes
+  // after a refutation, or before its next branch); a lower frame's current
+  // piece is pieces[next - 1], open, and those before it are refuted.
+  std::vector<detail::NogoodCondition> path;
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const Frame& f = frames_[k];
+    const std::size_t refuted = k + 1 == frames_.size() ? f.next : f.next - 1;
+    Relation excluded;
+    for (std::size_t r = 0; r < refuted; ++r) excluded |= f.pieces[r];
+    if (!excluded.empty()) {
+      const Relation universal = Relation::universal(net_.pair(f.i, f.j));
+      out.emplace_back(path, detail::NogoodConsequence{f.i, f.j, Relation{static_cast<std::uint16_t>(universal.bits & ~excluded.bits)}});
+    }
+    if (f.next > 0) path.push_back({f.i, f.j, f.pieces[f.next - 1]});
+  }
+}
+
+PcOutcome Search::apply_nogoods(std::size_t from, SolveStats& stats) {
+  for (std::size_t t = from; t < pc_.mark(); ++t) {
+    const auto [a, b] = pc_.changed_edge(t);
+    nogoods_->on_change(a, b, net_, fired_);
+    while (!fired_.empty()) {
+      const detail::NogoodConsequence c = fired_.back();
+      fired_.pop_back();
+      if (c.allowed.contains(net_.at(c.i, c.j))) continue;
+      ++stats.nogood_prunings;
+      const PcOutcome outcome = pc_.restrict(c.i, c.j, c.allowed);
+      if (!outcome.consistent) {
+        fired_.clear();
+        return outcome;
+      }
+    }
+  }
+  return {};
+}
+
 SolveResult Search::run() {
   SolveResult result;
   auto finish = [&](SolveStatus status) {
@@ -536,19 +587,41 @@ SolveResult Search::run() {
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
   pc_.set_trail(true);
-  const std::size_t root_mark = pc_.mark();
+  // Learning needs restarts (it happens at them) and no proof: a proof
+  // cannot cite a nogood yet, so a traced search refutes without them.
+  if (options_.nogoods && options_.restarts && tracer_ == nullptr) {
+    nogoods_ = std::make_unique<detail::NogoodStore>(net_.size());
+  }
+  std::size_t root_mark = pc_.mark();
   // Restarts after a Luby sequence of backtrack budgets: the conflict weights
   // learnt so far steer the next descent; the growing budgets keep it complete.
   const std::uint64_t unit = std::max<std::uint64_t>(options_.restart_unit, 1);
   std::uint64_t luby_index = 1;
   std::uint64_t budget = unit * luby(luby_index);
   std::uint64_t backtracks_at_restart = 0;
+  // Back to the root, learning the path's nogoods; false when what they
+  // imply refutes the root (the network is inconsistent).
+  std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>> learnt;
   auto restart_to_root = [&] {
+    learnt.clear();
+    if (nogoods_ && nogoods_->conditions() < kMaxNogoodConditions) record_nogoods(learnt);
     pc_.undo(root_mark);
     frames_.clear();
     if (tracer_ != nullptr) tracer_->restart();
     ++result.stats.restarts;
     backtracks_at_restart = result.stats.backtracks;
+    const std::size_t before = pc_.mark();
+    for (auto& [conditions, consequence] : learnt) {
+      ++result.stats.nogoods;
+      // Empty conditions: a fact about the root itself.
+      if (!conditions.empty() && !nogoods_->add(std::move(conditions), consequence, net_)) continue;
+      if (consequence.allowed.contains(net_.at(consequence.i, consequence.j))) continue;
+      ++result.stats.nogood_prunings;
+      if (!pc_.restrict(consequence.i, consequence.j, consequence.allowed).consistent) return false;
+    }
+    if (nogoods_ && !apply_nogoods(before, result.stats).consistent) return false;
+    root_mark = pc_.mark();
+    return true;
   };
   // The local search joins at the first restart or once the search has run
   // kLocalSearchDelay, whichever comes first: most small networks are
@@ -588,7 +661,7 @@ SolveResult Search::run() {
       if (!local_ && wants_local_search && options_.restarts && seconds_since_start() >= kLocalSearchDelay) {
         // The local search works on the root closure: back to the root, and
         // descend again (in one thread, guided by its phases).
-        restart_to_root();
+        if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         if (join_local_search(result)) return finish(SolveStatus::Consistent);
         break;
       }
@@ -596,7 +669,7 @@ SolveResult Search::run() {
         // The local search's first configuration: descend again, guided by
         // it (the Luby budget is not advanced: this restart is not a failure's).
         awaiting_first_phases_ = false;
-        restart_to_root();
+        if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         phases_from_worker();
         break;
       }
@@ -604,7 +677,8 @@ SolveResult Search::run() {
       const Relation piece = top.pieces[top.next++];
       ++result.stats.nodes;
       if (tracer_ != nullptr) tracer_->branch(piece);
-      const PcOutcome outcome = pc_.restrict(top.i, top.j, piece);
+      PcOutcome outcome = pc_.restrict(top.i, top.j, piece);
+      if (outcome.consistent && nogoods_) outcome = apply_nogoods(top.mark, result.stats);
       if (outcome.consistent) {
         phase_[static_cast<std::size_t>(top.i) * static_cast<std::size_t>(net_.size()) + static_cast<std::size_t>(top.j)] =
             piece;
@@ -616,7 +690,7 @@ SolveResult Search::run() {
       conflicts_[static_cast<std::size_t>(outcome.empty_j)] += 1.0;
       if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
       if (options_.restarts && result.stats.backtracks - backtracks_at_restart >= budget) {
-        restart_to_root();
+        if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         budget = unit * luby(++luby_index);
         if (!local_ && wants_local_search) {
           if (join_local_search(result)) return finish(SolveStatus::Consistent);

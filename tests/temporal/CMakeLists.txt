@@ -5,3 +5,6 @@ coba_test(test_temporal_metric SOURCES test_metric.cpp DEPS coba::temporal)
 coba_test(test_temporal_reasoning SOURCES test_reasoning.cpp DEPS coba::temporal coba::proofs)
 coba_test(test_temporal_local_search SOURCES test_local_search.cpp DEPS coba::temporal)
 coba_test(test_temporal_dtp SOURCES test_dtp.cpp DEPS coba::temporal)
+coba_test(test_temporal_nogoods SOURCES test_nogoods.cpp DEPS coba::temporal coba::proofs)
+# The nogood store is internal to the library: its header sits beside its source.
+target_include_directories(test_temporal_nogoods PRIVATE ${PROJECT_SOURCE_DIR}/temporal/src)

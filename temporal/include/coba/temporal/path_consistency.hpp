@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "coba/temporal/network.hpp"
@@ -56,6 +57,11 @@ class PathConsistency {
   void set_trail(bool enabled) { trail_enabled_ = enabled; }
   [[nodiscard]] std::size_t mark() const { return trail_.size(); }
   void undo(std::size_t mark);
+  /// The edge the trail entry at `index` (< mark()) changed, as it was set
+  /// (either order): a search reacts to what a propagation narrowed.
+  [[nodiscard]] std::pair<int, int> changed_edge(std::size_t index) const {
+    return {static_cast<int>(trail_[index].i), static_cast<int>(trail_[index].j)};
+  }
 
   [[nodiscard]] const PcStats& stats() const { return stats_; }
   /// True when (i, j) is an edge of the graph whose triangles are revised.

@@ -36,6 +36,11 @@ struct SolveOptions {
   bool restarts = true;
   /// Backtracks per unit of the Luby schedule (>= 1).
   std::uint64_t restart_unit = 64;
+  /// Learn a nogood per split of the path at every restart (the pieces it
+  /// refuted there, under the decisions above it) and prune with them, so no
+  /// descent searches a refuted subtree again. Needs restarts; not used when
+  /// a proof is traced (the proof format cannot cite a nogood).
+  bool nogoods = true;
   /// Min-conflicts local search for a realisation (local_search.hpp),
   /// working on the root closure; it can only find solutions, never refute.
   /// It joins at the first restart or once the search has run 20 ms,
@@ -59,6 +64,8 @@ struct SolveStats {
   std::uint64_t nodes = 0;         ///< split decisions (branches tried)
   std::uint64_t backtracks = 0;    ///< branches refuted
   std::uint64_t restarts = 0;
+  std::uint64_t nogoods = 0;          ///< nogoods learnt at restarts
+  std::uint64_t nogood_prunings = 0;  ///< labels a completed nogood narrowed
   std::uint64_t scope_edges = 0;   ///< edges of the chordal completion searched over
   std::uint64_t widenings = 0;     ///< times the search fell back to the complete graph
   std::uint64_t local_search_moves = 0;
