@@ -1,5 +1,6 @@
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -229,6 +230,16 @@ class GqrReader {
 
 ListReadResult read_gqr_lists(std::istream& in, std::string_view source) { return GqrReader(in, source).run(); }
 
+namespace {
+ListReadResult read_stream_lists(std::istream& in, const std::string& path) {
+  int c = 0;
+  while ((c = in.peek()) != EOF && std::isspace(c) != 0) in.get();
+  in.clear();
+  in.seekg(0);
+  return (c == '{' || c == '[') ? read_json_lists(in, path) : read_gqr_lists(in, path);
+}
+}  // namespace
+
 ListReadResult read_network_file_lists(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -237,11 +248,17 @@ ListReadResult read_network_file_lists(const std::string& path) {
     r.error.message = "cannot open the file";
     return r;
   }
-  int c = 0;
-  while ((c = in.peek()) != EOF && std::isspace(c) != 0) in.get();
-  in.clear();
-  in.seekg(0);
-  return (c == '{' || c == '[') ? read_json_lists(in, path) : read_gqr_lists(in, path);
+  // The format is told by the first character that is not a space; the
+  // stream is then read from its start. A pipe (`/dev/stdin`, `<(...)`)
+  // cannot seek back, so it is read into memory first.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::istringstream buffered(std::move(text).str());
+    return read_stream_lists(buffered, path);
+  }
+  return read_stream_lists(in, path);
 }
 
 namespace {

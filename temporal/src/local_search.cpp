@@ -221,7 +221,6 @@ class LocalSearch::Impl {
     }
     if (chosen.lo == now.lo && chosen.hi == now.hi) return;
     ends_[uv] = chosen;
-    max_value_ = std::max(max_value_, chosen.hi);
     for (const std::size_t e : adj_edge_[uv]) refresh(e);
   }
 
@@ -298,7 +297,6 @@ class LocalSearch::Impl {
       return kSpacing * static_cast<std::int64_t>(std::lower_bound(values_.begin(), values_.end(), x) - values_.begin());
     };
     for (Endpoints& e : ends_) e = {rank(e.lo), rank(e.hi)};
-    max_value_ = kSpacing * static_cast<std::int64_t>(values_.size());
   }
 
   const Network& net_;
@@ -320,7 +318,6 @@ class LocalSearch::Impl {
   std::vector<std::size_t> position_;                         // per tag: its index in candidates_
   std::vector<std::int64_t> candidates_, values_;
   std::vector<std::int64_t> diff_;
-  std::int64_t max_value_ = 0;
 };
 
 LocalSearch::LocalSearch(const Network& net, std::uint64_t seed, double noise, bool breakout)

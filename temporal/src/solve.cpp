@@ -416,8 +416,7 @@ bool Search::limit_reached(SolveResult& result) {
     return true;
   }
   if (options_.time_limit_s > 0.0 && (result.stats.nodes & 63U) == 0) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (elapsed >= options_.time_limit_s) {
+    if (seconds_since_start() >= options_.time_limit_s) {
       result.reason = "time limit reached";
       return true;
     }
@@ -567,7 +566,7 @@ SolveResult Search::run() {
     if (local_) result.stats.local_search_moves = local_->moves();
     if (result.status != SolveStatus::Consistent) result.status = status;
     result.stats.pc = pc_.stats();
-    result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    result.stats.seconds = seconds_since_start();
     return result;
   };
 
@@ -697,8 +696,7 @@ SolveResult Search::run() {
         } else if (portfolio_) {
           phases_from_worker();
         } else if (local_) {
-          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-          const double allowed = kLocalShare * elapsed - local_seconds_;
+          const double allowed = kLocalShare * seconds_since_start() - local_seconds_;
           if (allowed > 0.0) {
             if (try_local_search(~std::uint64_t{0}, allowed, result)) return finish(SolveStatus::Consistent);
             // The next descent heads for where the local search now is.

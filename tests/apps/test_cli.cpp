@@ -56,6 +56,48 @@ TEST(Cli, SolvePrintsGqrLines) {
   EXPECT_NE(js.output.find("\"seconds\""), std::string::npos);
 }
 
+TEST(Cli, SolveReadsAPipe) {
+  // A pipe cannot seek back to where the format was told: read into memory.
+  const std::string file = write("piped.gqr", "\n2 #cyc\n0 1 ( < )\n1 2 ( < )\n2 0 ( < )\n.\n1 #ok\n0 1 ( m )\n.\n");
+  const CommandRun piped = coba::testing::run_command("cat " + file + " | " + COBA_EXE + " temporal solve /dev/stdin");
+  EXPECT_EQ(piped.code, 0) << piped.output;
+  EXPECT_EQ(piped.output, "#cyc: 0\n#ok: 1\n");
+  // Line numbers still count from the pipe's first line.
+  const std::string bad = write("piped-bad.gqr", "\n\n1 #x\n0 1 ( foo )\n.\n");
+  const CommandRun error = coba::testing::run_command("cat " + bad + " | " + COBA_EXE + " temporal solve /dev/stdin");
+  EXPECT_EQ(error.code, 2);
+  EXPECT_NE(error.output.find("/dev/stdin:4: unknown relation \"foo\""), std::string::npos) << error.output;
+}
+
+TEST(Cli, SolveLearnsNogoodsUnlessTold) {
+  // A(40, 9.5, 6.5) restarting after every backtrack: the search learns
+  // nogoods; --no-nogoods gives the same answers without.
+  const std::string file = (scratch() / "nogoods.gqr").string();
+  ASSERT_EQ(run("temporal gen --model nebel -n 40 -d 9.5 -l 6.5 -c 6 -s 1 -o " + file).code, 0);
+  const CommandRun with = run("temporal solve --json --no-local-search --restart-unit 1 " + file);
+  const CommandRun without = run("temporal solve --json --no-local-search --restart-unit 1 --no-nogoods " + file);
+  ASSERT_EQ(with.code, 0) << with.output;
+  ASSERT_EQ(without.code, 0) << without.output;
+  auto verdicts = [](const std::string& out) {
+    std::string v;
+    for (std::size_t at = out.find("\"consistent\": "); at != std::string::npos; at = out.find("\"consistent\": ", at + 1)) {
+      v += out[at + 14];
+    }
+    return v;
+  };
+  EXPECT_EQ(verdicts(with.output), verdicts(without.output));
+  EXPECT_EQ(verdicts(with.output).size(), 6U);
+  auto learnt = [](const std::string& out) {
+    std::size_t sum = 0;
+    for (std::size_t at = out.find("\"nogoods\": "); at != std::string::npos; at = out.find("\"nogoods\": ", at + 1)) {
+      sum += std::stoul(out.substr(at + 11));
+    }
+    return sum;
+  };
+  EXPECT_GT(learnt(with.output), 10U) << with.output;
+  EXPECT_EQ(learnt(without.output), 0U) << without.output;
+}
+
 TEST(Cli, ProofsWrittenAtomicallyAndChecked) {
   const std::string file = write("p.gqr", "2 #cyc\n0 1 ( < )\n1 2 ( < )\n2 0 ( < )\n.\n1 #ok\n0 1 ( m )\n.\n");
   const std::string proof = (scratch() / "p.proof").string();
