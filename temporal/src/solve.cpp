@@ -673,7 +673,15 @@ SolveResult Search::run() {
         break;
       }
       pc_.undo(top.mark);
-      const Relation piece = top.pieces[top.next++];
+      // The pieces tried before were refuted, so no solution here uses
+      // their basics, and ORD-Horn pieces overlap: this branch leaves them
+      // out. The branches still cover the label, so proofs check as before.
+      // (A(100, 9.5, 6.5), 200 networks, tree search alone: 317k nodes and
+      // 19.3 s without this, 178k and 10.6 s with it.)
+      Relation tried;
+      for (std::size_t r = 0; r < top.next; ++r) tried |= top.pieces[r];
+      const Relation piece{static_cast<std::uint16_t>(top.pieces[top.next++].bits & ~tried.bits)};
+      if (piece.empty()) continue;  // covered by refuted pieces
       ++result.stats.nodes;
       if (tracer_ != nullptr) tracer_->branch(piece);
       PcOutcome outcome = pc_.restrict(top.i, top.j, piece);

@@ -206,6 +206,49 @@ TEST(Solve, HardNebelNetworksAreCertifiedEitherWayThroughRestarts) {
   EXPECT_GT(restarts, 0U);
 }
 
+// Records, per split, the branch pieces the search tried.
+class BranchRecorder final : public ProofTracer {
+ public:
+  void revise(int, int, int, Relation) override {}
+  void empty(int, int) override {}
+  void begin_split(int, int) override { open_.emplace_back(); }
+  void branch(Relation piece) override { open_.back().push_back(piece); }
+  void end_split() override {
+    splits.push_back(open_.back());
+    open_.pop_back();
+  }
+  void restart() override {
+    for (auto& s : open_) splits.push_back(s);
+    open_.clear();
+  }
+  std::vector<std::vector<Relation>> splits;
+
+ private:
+  std::vector<std::vector<Relation>> open_;
+};
+
+TEST(Solve, BranchesOfASplitLeaveOutThePiecesRefutedBefore) {
+  // ORD-Horn pieces overlap; a branch after a refuted one excludes its basics.
+  std::size_t multi = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const Network input = random_network({60, 9.5, 6.5, seed}, "disjoint");
+    BranchRecorder recorder;
+    SolveOptions options;
+    options.local_search = false;
+    (void)solve(input, options, &recorder);
+    for (const auto& pieces : recorder.splits) {
+      Relation seen;
+      for (const Relation piece : pieces) {
+        ASSERT_TRUE((seen & piece).empty()) << rerun_hint(input, seed);
+        seen |= piece;
+      }
+      if (pieces.size() >= 2) ++multi;
+    }
+    ASSERT_EQ(certify(input, options), "") << rerun_hint(input, seed);
+  }
+  EXPECT_GT(multi, 20U);
+}
+
 TEST(Solve, NodeLimitEndsWithUnknown) {
   // A network that needs search: many non-ORD-Horn labels.
   const Network input = random_network({60, 9.5, 6.5, 7}, "limit");
