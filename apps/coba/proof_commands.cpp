@@ -33,8 +33,9 @@ int check_qcn(const std::string& file) {
   int code = kExitOk;
   for (const proofs::ProofVerdict& v : report.proofs) {
     if (v.valid) {
-      fmt::print("{}: #{}: {} proof valid ({} revisions, {} splits, {} branches)\n", file, v.name, v.claim,
-                 v.revisions, v.splits, v.branches);
+      fmt::print("{}: #{}: {} proof valid ({} revisions, {} splits, {} branches{})\n", file, v.name, v.claim,
+                 v.revisions, v.splits, v.branches,
+                 v.nogoods == 0 ? std::string() : fmt::format(", {} nogoods", v.nogoods));
     } else {
       fmt::print("{}: #{}: {} proof INVALID: {}\n", file, v.name, v.claim, v.error);
       code = kExitNegative;

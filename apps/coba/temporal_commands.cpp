@@ -276,7 +276,7 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
-  sv->add_flag("--no-nogoods", solve_opt->no_nogoods, "Do not learn nogoods at restarts (they are never used with --proof)");
+  sv->add_flag("--no-nogoods", solve_opt->no_nogoods, "Do not learn nogoods at restarts");
   sv->add_option("--restart-unit", solve_opt->restart_unit, "Backtracks per unit of the Luby restart schedule")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));

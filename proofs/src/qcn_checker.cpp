@@ -97,6 +97,7 @@ struct Frame {
   std::uint32_t i, j;
   Mask label;              // N_ij before the split
   Mask covered = 0;        // union of the branch pieces so far
+  Mask refuted_before_last = 0;  // union of the pieces before the current branch
   std::size_t trail_mark;  // trail size before the split
   std::uint64_t split_line;
   std::uint64_t branch_line = 0;  // line of the current branch, 0 before the first
@@ -107,6 +108,20 @@ struct Constraint {
   Mask rel;
   std::uint64_t line;
 };
+
+// What a lemma proves for one split on its open path (docs/proof-format.md):
+// every solution with N_ij ⊆ within for each condition has N_target ⊆ allowed.
+struct Condition {
+  std::uint32_t i, j;
+  Mask within;
+};
+struct Nogood {
+  bool derived = false;  // false: no split was left open at this depth
+  std::vector<Condition> conditions;
+  std::uint32_t i = 0, j = 0;
+  Mask allowed = 0;
+};
+using Lemma = std::vector<Nogood>;  // by depth of the open split
 
 class Parser {
  public:
@@ -157,6 +172,12 @@ class Parser {
     return static_cast<std::uint32_t>(*v);
   }
 
+  std::uint64_t count(std::string_view tok) const {
+    const auto v = unsigned_number(tok);
+    if (!v) syntax("expected a non-negative number, found " + quoted(tok));
+    return *v;
+  }
+
   std::int64_t integer(std::string_view tok) const {
     std::int64_t v = 0;
     const bool digits = !tok.empty() && tok.find_first_not_of("0123456789", tok[0] == '-' ? 1 : 0) ==
@@ -203,7 +224,7 @@ class Parser {
   // The network state of an unsat body.
   Mask get(std::uint32_t a, std::uint32_t b) const { return net_[std::size_t{a} * n_ + b]; }
   void set(std::uint32_t a, std::uint32_t b, Mask r) {
-    if (!frames_.empty() && r != get(a, b)) trail_.push_back({a, b, get(a, b)});
+    if ((!frames_.empty() || in_lemma_) && r != get(a, b)) trail_.push_back({a, b, get(a, b)});
     net_[std::size_t{a} * n_ + b] = r;
     net_[std::size_t{b} * n_ + a] = alg_.converse(sorts_[a], sorts_[b], r);
   }
@@ -226,6 +247,12 @@ class Parser {
   std::vector<Mask> net_;
   std::vector<Undo> trail_;
   std::vector<Frame> frames_;
+  // Lemmas: the ones completed so far, and the one being read (in_lemma_).
+  std::vector<Lemma> lemmas_;
+  Lemma lemma_;
+  bool in_lemma_ = false;
+  std::size_t lemma_trail_mark_ = 0;
+  std::uint64_t lemma_line_ = 0;
 };
 
 ProofVerdict Parser::parse_proof() {
@@ -333,13 +360,19 @@ void Parser::parse_unsat() {
   net_.assign(n_ * n_, 0);
   trail_.clear();
   frames_.clear();
+  lemmas_.clear();
+  lemma_.clear();
+  in_lemma_ = false;
   for (std::uint32_t a = 0; a < n_; ++a)
     for (std::uint32_t b = 0; b < n_; ++b) net_[std::size_t{a} * n_ + b] = universal(sorts_[a], sorts_[b]);
   for (const Constraint& c : cons_) set(c.i, c.j, static_cast<Mask>(get(c.i, c.j) & c.rel));
 
   // The innermost open block is either still open (it needs `r`s then `empty` or `split`),
   // waiting for the first `branch` of its split, or closed (refuted by `empty`/`endsplit`).
-  enum class State { open, first_branch, closed } state = State::open;
+  // Inside a lemma a block may also end `opened`: by a split closed with
+  // `open` (left unexplored), which only a split closed by `open` may hold as
+  // its last branch.
+  enum class State { open, first_branch, closed, opened } state = State::open;
   std::uint64_t closed_by = 0;  // line that closed the block
 
   auto unrefuted = [&](std::uint64_t line) {
@@ -351,9 +384,9 @@ void Parser::parse_unsat() {
   };
   auto must_be_open = [&](std::string_view kw) {
     if (state == State::first_branch) syntax("expected `branch` after the `split`, found `" + std::string(kw) + "`");
-    if (state == State::closed)
+    if (state == State::closed || state == State::opened)
       syntax("`" + std::string(kw) + "` after the block was closed at line " + std::to_string(closed_by) +
-             "; expected " + (frames_.empty() ? "`end`" : "`branch` or `endsplit`"));
+             "; expected " + (frames_.empty() ? (in_lemma_ ? "`endlemma`" : "`end`") : "`branch` or `endsplit`"));
   };
   auto distinct = [&](std::initializer_list<std::uint32_t> v) {
     for (auto p = v.begin(); p != v.end(); ++p)
@@ -364,11 +397,16 @@ void Parser::parse_unsat() {
 
   auto expected = [&]() -> std::string {
     switch (state) {
-      case State::first_branch: return "`branch`";
-      case State::closed: return frames_.empty() ? "`end`" : "`branch` or `endsplit`";
+      case State::first_branch: return in_lemma_ ? "`branch` or `open`" : "`branch`";
+      case State::closed:
+        if (frames_.empty()) return in_lemma_ ? "`endlemma`" : "`end`";
+        return in_lemma_ ? "`branch`, `endsplit` or `open`" : "`branch` or `endsplit`";
+      case State::opened: return frames_.empty() ? "`endlemma`" : "`open`";
       case State::open: break;
     }
-    return frames_.empty() ? "`r`, `empty`, `split` or `end`" : "`r`, `empty`, `split`, `branch` or `endsplit`";
+    if (frames_.empty()) return in_lemma_ ? "`r`, `empty`, `split` or `nogood`" : "`r`, `empty`, `split`, `nogood`, `lemma` or `end`";
+    return in_lemma_ ? "`r`, `empty`, `split`, `branch`, `endsplit`, `nogood` or `open`"
+                     : "`r`, `empty`, `split`, `branch`, `endsplit` or `nogood`";
   };
 
   for (;;) {
@@ -416,12 +454,15 @@ void Parser::parse_unsat() {
         syntax("splits nested deeper than the checker's limit of " + std::to_string(kMaxSplitDepth));
       ++verdict_.splits;
       if (ok_ && i == j) fail(line, "`split " + std::to_string(i) + " " + std::to_string(j) + "` needs i != j");
-      frames_.push_back({i, j, ok_ ? get(i, j) : Mask{0}, 0, trail_.size(), line, 0});
+      frames_.push_back({i, j, ok_ ? get(i, j) : Mask{0}, 0, 0, trail_.size(), line, 0});
       state = State::first_branch;
     } else if (kw == "branch") {
       if (frames_.empty()) syntax("`branch` outside a split");
       expect_min_tokens(1);
       if (state == State::open) unrefuted(line);
+      if (state == State::opened)
+        syntax("`branch` after a branch left open (line " + std::to_string(frames_.back().branch_line) +
+               "); a split with an open branch ends with `open`");
       Frame& f = frames_.back();
       const Mask piece = relation(1, f.i, f.j);
       ++verdict_.branches;
@@ -429,6 +470,7 @@ void Parser::parse_unsat() {
       state = State::open;
       if (!ok_) continue;
       undo_to(f.trail_mark);
+      f.refuted_before_last = f.covered;
       f.covered = static_cast<Mask>(f.covered | piece);
       set(f.i, f.j, static_cast<Mask>(get(f.i, f.j) & piece));
     } else if (kw == "endsplit") {
@@ -436,6 +478,9 @@ void Parser::parse_unsat() {
       expect_tokens(1);
       if (state == State::first_branch) syntax("a split needs at least one `branch` before `endsplit`");
       if (state == State::open) unrefuted(line);
+      if (state == State::opened)
+        syntax("`endsplit` after a branch left open (line " + std::to_string(frames_.back().branch_line) +
+               "); a split with an open branch ends with `open`");
       const Frame f = frames_.back();
       frames_.pop_back();
       if (ok_ && (f.label & ~f.covered) != 0)
@@ -444,8 +489,82 @@ void Parser::parse_unsat() {
       if (ok_) undo_to(f.trail_mark);
       state = State::closed;
       closed_by = line;
+    } else if (kw == "open") {
+      // Closes the innermost split of a lemma unexplored: its refuted
+      // branches give the nogood of its depth, under the splits around it.
+      if (!in_lemma_) syntax("`open` outside a lemma");
+      if (frames_.empty()) syntax("`open` outside a split");
+      expect_tokens(1);
+      if (state == State::open) unrefuted(line);
+      const Frame f = frames_.back();
+      frames_.pop_back();
+      const std::size_t depth = frames_.size();
+      if (lemma_.size() <= depth) lemma_.resize(depth + 1);
+      if (ok_) {
+        // Refuted: every branch but the last when that one was left open.
+        Mask refuted = f.covered;
+        if (state == State::opened) refuted = f.refuted_before_last;
+        Nogood& g = lemma_[depth];
+        g.derived = true;
+        g.conditions.clear();
+        for (const Frame& around : frames_) g.conditions.push_back({around.i, around.j, around.covered});
+        g.i = f.i;
+        g.j = f.j;
+        g.allowed = static_cast<Mask>(universal(sorts_[f.i], sorts_[f.j]) & ~refuted);
+        undo_to(f.trail_mark);
+      }
+      state = State::opened;
+      closed_by = line;
+    } else if (kw == "lemma") {
+      expect_tokens(1);
+      if (in_lemma_) syntax("`lemma` inside the lemma at line " + std::to_string(lemma_line_));
+      if (!frames_.empty()) syntax("`lemma` inside the split at line " + std::to_string(frames_.back().split_line));
+      must_be_open(kw);
+      in_lemma_ = true;
+      lemma_line_ = line;
+      lemma_trail_mark_ = trail_.size();
+      lemma_.clear();
+    } else if (kw == "endlemma") {
+      expect_tokens(1);
+      if (!in_lemma_) syntax("`endlemma` outside a lemma");
+      if (!frames_.empty())
+        syntax("`endlemma` inside the split at line " + std::to_string(frames_.back().split_line) +
+               " (missing `open` or `endsplit`)");
+      if (state == State::open)
+        syntax("the lemma at line " + std::to_string(lemma_line_) + " ends with an open block: it needs a split or `empty`");
+      if (ok_) undo_to(lemma_trail_mark_);
+      in_lemma_ = false;
+      lemmas_.push_back(std::move(lemma_));
+      lemma_.clear();
+      state = State::open;
+    } else if (kw == "nogood") {
+      must_be_open(kw);
+      expect_tokens(3);
+      const std::uint64_t which = count(t[1]), depth = count(t[2]);
+      if (which >= lemmas_.size())
+        syntax("`nogood " + std::string(t[1]) + " " + std::string(t[2]) + "`: only " + std::to_string(lemmas_.size()) +
+               " lemma(s) completed so far");
+      const Lemma& lemma = lemmas_[which];
+      if (depth >= lemma.size() || !lemma[depth].derived)
+        syntax("`nogood " + std::string(t[1]) + " " + std::string(t[2]) + "`: lemma " + std::string(t[1]) +
+               " leaves no split open at depth " + std::string(t[2]));
+      ++verdict_.nogoods;
+      if (!ok_) continue;
+      const Nogood& g = lemma[depth];
+      bool holds = true;
+      for (const Condition& c : g.conditions) {
+        if ((get(c.i, c.j) & ~c.within) != 0) {
+          fail(line, "nogood " + std::to_string(which) + " " + std::to_string(depth) + " needs " + entry(c.i, c.j) +
+                         " within " + show(c.i, c.j, c.within) + " but " + entry(c.i, c.j) + " = " +
+                         show(c.i, c.j, get(c.i, c.j)));
+          holds = false;
+          break;
+        }
+      }
+      if (holds) set(g.i, g.j, static_cast<Mask>(get(g.i, g.j) & g.allowed));
     } else if (kw == "end") {
       expect_tokens(1);
+      if (in_lemma_) syntax("`end` inside the lemma at line " + std::to_string(lemma_line_) + " (missing `endlemma`)");
       if (!frames_.empty())
         syntax("`end` inside the split at line " + std::to_string(frames_.back().split_line) +
                " (missing `endsplit`)");

@@ -31,6 +31,7 @@ struct NogoodCondition {
 struct NogoodConsequence {
   int i = 0, j = 0;  ///< i < j
   Relation allowed;
+  int lemma = 0, depth = 0;  ///< its name in a proof: the restart that learnt it, the split's depth
 };
 
 class NogoodStore {

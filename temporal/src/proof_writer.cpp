@@ -15,6 +15,7 @@ void ProofWriter::begin_split(int i, int j) {
   if (!searching_) {
     searching_ = true;
     search_begin_ = events_.size();
+    events_.push_back({Kind::Descent, -1, -1, -1, {}});
   }
   events_.push_back({Kind::Split, i, j, -1, {}});
   split_stack_.emplace_back(i, j);
@@ -25,8 +26,25 @@ void ProofWriter::branch(Relation piece) {
 }
 void ProofWriter::restart() {
   if (searching_) events_.resize(search_begin_);
+  searching_ = false;
   split_stack_.clear();
 }
+
+void ProofWriter::restart_with_lemma() {
+  // Lemmas are numbered by these calls, so one is written even for a
+  // descent without splits (then an empty one).
+  if (!searching_) {
+    search_begin_ = events_.size();
+    events_.push_back({Kind::Descent, -1, -1, -1, {}});
+  }
+  events_[search_begin_].kind = Kind::Lemma;
+  for (std::size_t k = 0; k < split_stack_.size(); ++k) events_.push_back({Kind::Open, -1, -1, -1, {}});
+  events_.push_back({Kind::EndLemma, -1, -1, -1, {}});
+  searching_ = false;
+  split_stack_.clear();
+}
+
+void ProofWriter::nogood(int lemma, int depth) { events_.push_back({Kind::Nogood, lemma, depth, -1, {}}); }
 
 void ProofWriter::end_split() {
   events_.push_back({Kind::EndSplit, -1, -1, -1, {}});
@@ -107,6 +125,11 @@ void ProofWriter::write_unsat(std::ostream& out) const {
       case Kind::Split: out << "split " << ev.a << ' ' << ev.b << '\n'; break;
       case Kind::Branch: out << "branch " << relation_names(ev.rel, input_.pair(ev.a, ev.b)) << '\n'; break;
       case Kind::EndSplit: out << "endsplit\n"; break;
+      case Kind::Descent: break;
+      case Kind::Lemma: out << "lemma\n"; break;
+      case Kind::Open: out << "open\n"; break;
+      case Kind::EndLemma: out << "endlemma\n"; break;
+      case Kind::Nogood: out << "nogood " << ev.a << ' ' << ev.b << '\n'; break;
     }
   }
   out << "end\n";

@@ -292,6 +292,7 @@ class Search {
   PathConsistency pc_;
   const Algebra& alg_;
   std::vector<Edge> candidates_;
+  int lemmas_ = 0;  // restarts that learnt (each a lemma of the proof)
   // Refutation counts: per variable, and per edge (i < j, row-major).
   std::vector<double> conflicts_;
   std::vector<float> edge_weight_;
@@ -525,7 +526,10 @@ void Search::record_nogoods(
     std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>>& out) const {
   // The top frame's pieces before `next` are all refuted (a restart comes
   // after a refutation, or before its next branch); a lower frame's current
-  // piece is pieces[next - 1], open, and those before it are refuted.
+  // piece is pieces[next - 1], open, and those before it are refuted. The
+  // condition a frame sets for those below it is its label within every
+  // piece tried so far: whoever lies in a refuted one is refuted anyway.
+  // (The proof checker derives the same nogoods from the lemma.)
   std::vector<detail::NogoodCondition> path;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Frame& f = frames_[k];
@@ -534,9 +538,12 @@ void Search::record_nogoods(
     for (std::size_t r = 0; r < refuted; ++r) excluded |= f.pieces[r];
     if (!excluded.empty()) {
       const Relation universal = Relation::universal(net_.pair(f.i, f.j));
-      out.emplace_back(path, detail::NogoodConsequence{f.i, f.j, Relation{static_cast<std::uint16_t>(universal.bits & ~excluded.bits)}});
+      out.emplace_back(path, detail::NogoodConsequence{f.i, f.j, Relation{static_cast<std::uint16_t>(universal.bits & ~excluded.bits)},
+                                                       lemmas_, static_cast<int>(k)});
     }
-    if (f.next > 0) path.push_back({f.i, f.j, f.pieces[f.next - 1]});
+    Relation tried = excluded;
+    if (refuted < f.next) tried |= f.pieces[refuted];
+    path.push_back({f.i, f.j, tried});
   }
 }
 
@@ -549,6 +556,7 @@ PcOutcome Search::apply_nogoods(std::size_t from, SolveStats& stats) {
       fired_.pop_back();
       if (c.allowed.contains(net_.at(c.i, c.j))) continue;
       ++stats.nogood_prunings;
+      if (tracer_ != nullptr) tracer_->nogood(c.lemma, c.depth);
       const PcOutcome outcome = pc_.restrict(c.i, c.j, c.allowed);
       if (!outcome.consistent) {
         fired_.clear();
@@ -586,9 +594,9 @@ SolveResult Search::run() {
   conflicts_.assign(static_cast<std::size_t>(net_.size()), 0.0);
   edge_weight_.assign(static_cast<std::size_t>(net_.size()) * static_cast<std::size_t>(net_.size()), 0.0F);
   pc_.set_trail(true);
-  // Learning needs restarts (it happens at them) and no proof: a proof
-  // cannot cite a nogood yet, so a traced search refutes without them.
-  if (options_.nogoods && options_.restarts && tracer_ == nullptr) {
+  // Learning happens at restarts; a proof keeps each abandoned tree as a
+  // lemma and cites the nogoods it gives.
+  if (options_.nogoods && options_.restarts) {
     nogoods_ = std::make_unique<detail::NogoodStore>(net_.size());
   }
   std::size_t root_mark = pc_.mark();
@@ -606,7 +614,11 @@ SolveResult Search::run() {
     if (nogoods_ && nogoods_->conditions() < kMaxNogoodConditions) record_nogoods(learnt);
     pc_.undo(root_mark);
     frames_.clear();
-    if (tracer_ != nullptr) tracer_->restart();
+    if (tracer_ != nullptr) {
+      if (nogoods_) tracer_->restart_with_lemma();
+      else tracer_->restart();
+    }
+    if (nogoods_) ++lemmas_;
     ++result.stats.restarts;
     backtracks_at_restart = result.stats.backtracks;
     const std::size_t before = pc_.mark();
@@ -616,9 +628,20 @@ SolveResult Search::run() {
       if (!conditions.empty() && !nogoods_->add(std::move(conditions), consequence, net_)) continue;
       if (consequence.allowed.contains(net_.at(consequence.i, consequence.j))) continue;
       ++result.stats.nogood_prunings;
-      if (!pc_.restrict(consequence.i, consequence.j, consequence.allowed).consistent) return false;
+      if (tracer_ != nullptr) tracer_->nogood(consequence.lemma, consequence.depth);
+      const PcOutcome outcome = pc_.restrict(consequence.i, consequence.j, consequence.allowed);
+      if (!outcome.consistent) {
+        if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
+        return false;
+      }
     }
-    if (nogoods_ && !apply_nogoods(before, result.stats).consistent) return false;
+    if (nogoods_) {
+      const PcOutcome outcome = apply_nogoods(before, result.stats);
+      if (!outcome.consistent) {
+        if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
+        return false;
+      }
+    }
     root_mark = pc_.mark();
     return true;
   };

@@ -157,6 +157,82 @@ TEST(QcnChecker, ValidUnsatBySplitWithEveryBranchRefuted) {
   EXPECT_EQ(v.revisions, 2u);
 }
 
+// A lemma: the abandoned tree of a restart, whose open splits give nogoods.
+// Here branch < of N_01 is refuted, the split left open: "N_01 avoids <".
+const std::string kLemmaRefutingLess =
+    "lemma\n"
+    "split 0 1\n"
+    "  branch <\n"
+    "    r 0 1 2\n"
+    "    empty 0 1\n"
+    "open\n"
+    "endlemma\n";
+
+TEST(QcnChecker, ValidUnsatCitingANogoodOfALemma) {
+  const ProofVerdict v = one(kSplitHeader + kLemmaRefutingLess +
+                             "nogood 0 0\n"  // N_01 <- N_01 minus <: ( > )
+                             "r 1 0 2\n"
+                             "empty 1 0\n"
+                             "end\n");
+  EXPECT_TRUE(v.valid) << v.error;
+  EXPECT_EQ(v.nogoods, 1u);
+  // The lemma's branch and revision are undone at `endlemma`.
+  EXPECT_TRUE(contains(invalid(kSplitHeader + kLemmaRefutingLess + "empty 0 1\nend\n"),
+                       "`empty 0 1` but N_01 = ( < > )"));
+}
+
+// A lemma with an open branch: under N_01 ⊆ ( > ), split N_12 refutes = .
+const std::string kLemmaUnderACondition =
+    "lemma\n"
+    "split 0 1\n"
+    "  branch >\n"
+    "    split 1 2\n"
+    "      branch =\n"
+    "        r 1 0 2\n"
+    "        empty 1 0\n"
+    "    open\n"   // nogood 0 1: N_01 within ( > ) => N_12 avoids =
+    "open\n"      // nogood 0 0: nothing refuted at depth 0
+    "endlemma\n";
+
+TEST(QcnChecker, NogoodAppliesOnlyWhereItsConditionsHold) {
+  const ProofVerdict v = one(kSplitHeader + kLemmaUnderACondition +
+                             "split 0 1\n"
+                             "  branch >\n"
+                             "    nogood 0 1\n"
+                             "    empty 1 2\n"
+                             "  branch <\n"
+                             "    r 0 1 2\n"
+                             "    empty 0 1\n"
+                             "endsplit\n"
+                             "end\n");
+  EXPECT_TRUE(v.valid) << v.error;
+  // Depth 0 refuted nothing (its only branch was left open): its nogood allows all.
+  EXPECT_TRUE(contains(invalid(kSplitHeader + kLemmaUnderACondition + "nogood 0 0\nempty 0 1\nend\n"),
+                       "`empty 0 1` but N_01 = ( < > )"));
+  // At the top, N_01 = ( < > ) is not within ( > ).
+  EXPECT_EQ(invalid(kSplitHeader + kLemmaUnderACondition + "nogood 0 1\nempty 1 2\nend\n"),
+            "line 18: nogood 0 1 needs N_01 within ( > ) but N_01 = ( < > )");
+}
+
+TEST(QcnCheckerUnreadable, LemmasOutOfPlace) {
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "nogood 0 0\nend\n"), "only 0 lemma(s) completed so far"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + kLemmaRefutingLess + "nogood 0 3\nend\n"),
+                       "lemma 0 leaves no split open at depth 3"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "split 0 1\nbranch <\nr 0 1 2\nempty 0 1\nopen\nend\n"),
+                       "`open` outside a lemma"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "split 0 1\nbranch <\nlemma\n"), "`lemma` inside the split"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "lemma\nsplit 0 1\nbranch <\nr 0 1 2\nempty 0 1\nopen\nend\n"),
+                       "`end` inside the lemma"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "lemma\nendlemma\n"), "ends with an open block"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "lemma\nsplit 0 1\nbranch >\nsplit 1 2\nbranch =\nr 1 0 2\n"
+                                                 "empty 1 0\nopen\nbranch <\n"),
+                       "`branch` after a branch left open"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "lemma\nsplit 0 1\nbranch >\nsplit 1 2\nbranch =\nr 1 0 2\n"
+                                                 "empty 1 0\nopen\nendsplit\n"),
+                       "`endsplit` after a branch left open"));
+  EXPECT_TRUE(contains(unreadable(kSplitHeader + "lemma\nlemma\n"), "`lemma` inside the lemma"));
+}
+
 TEST(QcnChecker, RevisionErrorNamesTheEntries) {
   // N_02 = ( = ) and N_01 ∘ N_12 = ( < > ): the result is empty, not ( = ).
   const ProofVerdict v = one(kSplitHeader + "r 0 2 1 =\nend\n");

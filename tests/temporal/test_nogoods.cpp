@@ -262,19 +262,37 @@ TEST(SolveWithNogoods, AgreesWithTheSearchThatLearnsNothing) {
   EXPECT_GT(prunings, 100U);
 }
 
-TEST(SolveWithNogoods, NoneWhenAProofIsTracedAndTheProofChecks) {
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const Network input = random_network({30, 9.5, 6.5, seed}, "traced");
+TEST(SolveWithNogoods, TracedProofsCiteTheirNogoodsAndCheck) {
+  // Each restart's abandoned tree becomes a lemma of the proof; the nogoods
+  // the search applies are cited by (lemma, depth) and re-derived by proofs/.
+  std::uint64_t cited = 0;
+  int unsat = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    const Network input = random_network({30 + static_cast<int>(seed % 3) * 10, 9.5, 6.5, seed}, "traced");
     ProofWriter writer(input);
     const SolveResult result = solve(input, restarting_at_every_backtrack(), &writer);
     ASSERT_NE(result.status, SolveStatus::Unknown);
-    EXPECT_EQ(result.stats.nogoods, 0U);
     std::stringstream proof;
-    if (result.status == SolveStatus::Consistent) writer.write_sat(proof, result.endpoints);
-    else writer.write_unsat(proof);
+    if (result.status == SolveStatus::Consistent) {
+      writer.write_sat(proof, result.endpoints);
+    } else {
+      writer.write_unsat(proof);
+      ++unsat;
+    }
     const proofs::CheckReport report = proofs::check_proof_stream(proof, "traced");
-    ASSERT_TRUE(report.all_valid()) << report.error << (report.proofs.empty() ? "" : report.proofs[0].error);
+    ASSERT_TRUE(report.all_valid()) << report.error << (report.proofs.empty() ? "" : report.proofs[0].error) << "; "
+                                    << rerun_hint(input, "traced-" + std::to_string(seed));
+    if (result.status == SolveStatus::Inconsistent) {
+      cited += report.proofs[0].nogoods;
+      // The same answer as the search that learns nothing.
+      SolveOptions plain;
+      plain.restarts = false;
+      plain.local_search = false;
+      ASSERT_EQ(solve(input, plain).status, SolveStatus::Inconsistent);
+    }
   }
+  EXPECT_GT(unsat, 3);
+  EXPECT_GT(cited, 10U);
 }
 
 TEST(SolveWithNogoods, OffGivesTheSameAnswers) {

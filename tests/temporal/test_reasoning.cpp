@@ -221,6 +221,8 @@ class BranchRecorder final : public ProofTracer {
     for (auto& s : open_) splits.push_back(s);
     open_.clear();
   }
+  void restart_with_lemma() override { restart(); }
+  void nogood(int, int) override {}
   std::vector<std::vector<Relation>> splits;
 
  private:

@@ -24,7 +24,7 @@ struct ProofVerdict {
   /// "line 17: revision 3 1 0 claims ( < ) but N_31 ∩ (N_30 ∘ N_01) = ( < m )".
   std::string error;
   std::uint64_t line = 0;  ///< line of the proof's `qcn-proof 1`
-  std::uint64_t revisions = 0, splits = 0, branches = 0;
+  std::uint64_t revisions = 0, splits = 0, branches = 0, nogoods = 0;
 };
 
 /// The result of checking a file (or stream) of proofs.

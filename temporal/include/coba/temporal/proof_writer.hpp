@@ -24,6 +24,8 @@ class ProofWriter final : public ProofTracer {
   void branch(Relation piece) override;
   void end_split() override;
   void restart() override;
+  void restart_with_lemma() override;
+  void nogood(int lemma, int depth) override;
 
   /// Writes the refutation recorded so far. Revisions of a branch refuted
   /// directly (no nested split) are trimmed to those its conflict depends on.
@@ -34,7 +36,9 @@ class ProofWriter final : public ProofTracer {
   [[nodiscard]] std::size_t events() const { return events_.size(); }
 
  private:
-  enum class Kind : std::uint8_t { Revise, Empty, Split, Branch, EndSplit };
+  // Descent: where a descent's first split is; written as `lemma` once the
+  // descent becomes one (Lemma), else not at all.
+  enum class Kind : std::uint8_t { Revise, Empty, Split, Branch, EndSplit, Descent, Lemma, Open, EndLemma, Nogood };
   struct Event {
     Kind kind;
     int a, b, c;

@@ -38,8 +38,8 @@ struct SolveOptions {
   std::uint64_t restart_unit = 64;
   /// Learn a nogood per split of the path at every restart (the pieces it
   /// refuted there, under the decisions above it) and prune with them, so no
-  /// descent searches a refuted subtree again. Needs restarts; not used when
-  /// a proof is traced (the proof format cannot cite a nogood).
+  /// descent searches a refuted subtree again. Needs restarts. A traced proof
+  /// keeps each abandoned tree as a lemma and cites its nogoods.
   bool nogoods = true;
   /// Min-conflicts local search for a realisation (local_search.hpp),
   /// working on the root closure; it can only find solutions, never refute.

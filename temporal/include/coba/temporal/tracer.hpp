@@ -29,6 +29,14 @@ class ProofTracer {
   /// The search restarts from the network as it was before its first split:
   /// every split and branch since then is abandoned (not refuted).
   virtual void restart() = 0;
+  /// The search restarts keeping the abandoned tree as a lemma (numbered
+  /// from 0 in the order of these calls): each split still open in it gives
+  /// the nogood of its depth — under the splits around it holding their
+  /// pieces so far, its label avoids the pieces refuted here.
+  virtual void restart_with_lemma() = 0;
+  /// R ← R ∩ allowed by the nogood of `lemma` at `depth`, whose conditions
+  /// hold now.
+  virtual void nogood(int lemma, int depth) = 0;
 };
 
 }  // namespace coba::temporal
