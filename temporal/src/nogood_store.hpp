@@ -34,6 +34,12 @@ struct NogoodConsequence {
   int lemma = 0, depth = 0;  ///< its name in a proof: the restart that learnt it, the split's depth
 };
 
+/// A nogood as the search learns it, before it is stored.
+struct LearntNogood {
+  std::vector<NogoodCondition> conditions;  ///< empty: it holds at the root
+  NogoodConsequence consequence;
+};
+
 class NogoodStore {
  public:
   explicit NogoodStore(int variables);

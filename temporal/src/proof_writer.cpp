@@ -108,9 +108,46 @@ void ProofWriter::write_header(std::ostream& out, const char* claim) const {
   out << claim << '\n';
 }
 
+// A lemma no kept part of the proof cites is left out, and the rest are
+// renumbered. Lemma k cites only lemmas before it, so one backward pass
+// decides which are needed: those the body cites, then those they cite.
+std::vector<int> ProofWriter::lemma_numbers(std::vector<std::uint8_t>& keep) const {
+  struct Span {
+    std::size_t begin = 0, end = 0;  // [Lemma, EndLemma]
+  };
+  std::vector<Span> spans;
+  std::vector<int> owner(events_.size(), -1);  // the lemma an event lies in, -1 for the body
+  for (std::size_t e = 0; e < events_.size(); ++e) {
+    if (events_[e].kind == Kind::Lemma) spans.push_back({e, e});
+    if (!spans.empty() && spans.back().end == spans.back().begin) owner[e] = static_cast<int>(spans.size()) - 1;
+    if (events_[e].kind == Kind::EndLemma) spans.back().end = e;
+  }
+  std::vector<std::uint8_t> needed(spans.size(), 0);
+  for (std::size_t e = 0; e < events_.size(); ++e) {
+    if (events_[e].kind == Kind::Nogood && owner[e] < 0) needed[static_cast<std::size_t>(events_[e].a)] = 1;
+  }
+  for (std::size_t k = spans.size(); k-- > 0;) {
+    if (needed[k] == 0) continue;
+    for (std::size_t e = spans[k].begin; e <= spans[k].end; ++e) {
+      if (events_[e].kind == Kind::Nogood) needed[static_cast<std::size_t>(events_[e].a)] = 1;
+    }
+  }
+  std::vector<int> number(spans.size(), -1);
+  int next = 0;
+  for (std::size_t k = 0; k < spans.size(); ++k) {
+    if (needed[k] != 0) {
+      number[k] = next++;
+      continue;
+    }
+    for (std::size_t e = spans[k].begin; e <= spans[k].end; ++e) keep[e] = 0;
+  }
+  return number;
+}
+
 void ProofWriter::write_unsat(std::ostream& out) const {
   write_header(out, "unsat");
-  const std::vector<std::uint8_t> keep = kept_events();
+  std::vector<std::uint8_t> keep = kept_events();
+  const std::vector<int> lemma_number = lemma_numbers(keep);
   for (std::size_t e = 0; e < events_.size(); ++e) {
     if (keep[e] == 0) continue;
     const Event& ev = events_[e];
@@ -129,7 +166,7 @@ void ProofWriter::write_unsat(std::ostream& out) const {
       case Kind::Lemma: out << "lemma\n"; break;
       case Kind::Open: out << "open\n"; break;
       case Kind::EndLemma: out << "endlemma\n"; break;
-      case Kind::Nogood: out << "nogood " << ev.a << ' ' << ev.b << '\n'; break;
+      case Kind::Nogood: out << "nogood " << lemma_number[static_cast<std::size_t>(ev.a)] << ' ' << ev.b << '\n'; break;
     }
   }
   out << "end\n";

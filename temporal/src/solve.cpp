@@ -316,7 +316,7 @@ class Search {
   // Cap on the conditions stored (memory): beyond it no nogood is added.
   static constexpr std::size_t kMaxNogoodConditions = std::size_t{1} << 22;
   // Before a restart: one nogood per frame of the path that has refuted pieces.
-  void record_nogoods(std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>>& out) const;
+  void record_nogoods(std::vector<detail::LearntNogood>& out) const;
   // Applies the nogoods completed by the changes on the trail from `from` on
   // (and by their own consequences), to a fixpoint.
   PcOutcome apply_nogoods(std::size_t from, SolveStats& stats);
@@ -522,8 +522,7 @@ Search::Pick Search::pick_basic_split(Frame& frame, SolveResult& result) {
   }
 }
 
-void Search::record_nogoods(
-    std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>>& out) const {
+void Search::record_nogoods(std::vector<detail::LearntNogood>& out) const {
   // The top frame's pieces before `next` are all refuted (a restart comes
   // after a refutation, or before its next branch); a lower frame's current
   // piece is pieces[next - 1], open, and those before it are refuted. The
@@ -538,8 +537,8 @@ void Search::record_nogoods(
     for (std::size_t r = 0; r < refuted; ++r) excluded |= f.pieces[r];
     if (!excluded.empty()) {
       const Relation universal = Relation::universal(net_.pair(f.i, f.j));
-      out.emplace_back(path, detail::NogoodConsequence{f.i, f.j, Relation{static_cast<std::uint16_t>(universal.bits & ~excluded.bits)},
-                                                       lemmas_, static_cast<int>(k)});
+      const Relation allowed{static_cast<std::uint16_t>(universal.bits & ~excluded.bits)};
+      out.push_back({path, {f.i, f.j, allowed, lemmas_, static_cast<int>(k)}});
     }
     Relation tried = excluded;
     if (refuted < f.next) tried |= f.pieces[refuted];
@@ -608,7 +607,7 @@ SolveResult Search::run() {
   std::uint64_t backtracks_at_restart = 0;
   // Back to the root, learning the path's nogoods; false when what they
   // imply refutes the root (the network is inconsistent).
-  std::vector<std::pair<std::vector<detail::NogoodCondition>, detail::NogoodConsequence>> learnt;
+  std::vector<detail::LearntNogood> learnt;
   auto restart_to_root = [&] {
     learnt.clear();
     if (nogoods_ && nogoods_->conditions() < kMaxNogoodConditions) record_nogoods(learnt);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "coba/proofs/qcn_checker.hpp"
@@ -279,6 +280,19 @@ TEST(SolveWithNogoods, TracedProofsCiteTheirNogoodsAndCheck) {
       writer.write_unsat(proof);
       ++unsat;
     }
+    // Every lemma written is cited (the writer leaves out the others).
+    std::size_t lemmas = 0;
+    std::set<std::size_t> cited_lemmas;
+    for (std::string line; std::getline(proof, line);) {
+      if (line == "lemma") ++lemmas;
+      if (line.rfind("nogood ", 0) == 0) cited_lemmas.insert(std::stoul(line.substr(7)));
+    }
+    EXPECT_EQ(cited_lemmas.size(), lemmas);
+    if (!cited_lemmas.empty()) {
+      EXPECT_EQ(*cited_lemmas.rbegin(), lemmas - 1);
+    }
+    proof.clear();
+    proof.seekg(0);
     const proofs::CheckReport report = proofs::check_proof_stream(proof, "traced");
     ASSERT_TRUE(report.all_valid()) << report.error << (report.proofs.empty() ? "" : report.proofs[0].error) << "; "
                                     << rerun_hint(input, "traced-" + std::to_string(seed));

@@ -28,7 +28,8 @@ class ProofWriter final : public ProofTracer {
   void nogood(int lemma, int depth) override;
 
   /// Writes the refutation recorded so far. Revisions of a branch refuted
-  /// directly (no nested split) are trimmed to those its conflict depends on.
+  /// directly (no nested split) are trimmed to those its conflict depends on,
+  /// and lemmas no kept line cites are left out.
   void write_unsat(std::ostream& out) const;
   /// Writes a model proof: the input and the endpoints.
   void write_sat(std::ostream& out, const std::vector<Endpoints>& endpoints) const;
@@ -46,6 +47,9 @@ class ProofWriter final : public ProofTracer {
   };
   void write_header(std::ostream& out, const char* claim) const;
   [[nodiscard]] std::vector<std::uint8_t> kept_events() const;
+  // Drops (in `keep`) the lemmas nothing kept cites; the others' numbers in
+  // the written proof, by the writer's numbering (-1: dropped).
+  [[nodiscard]] std::vector<int> lemma_numbers(std::vector<std::uint8_t>& keep) const;
 
   const Network& input_;
   std::vector<Event> events_;
