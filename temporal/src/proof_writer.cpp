@@ -31,8 +31,8 @@ void ProofWriter::restart() {
 }
 
 void ProofWriter::restart_with_lemma() {
-  // Lemmas are numbered by these calls, so one is written even for a
-  // descent without splits (then an empty one).
+  // Lemmas are numbered by these calls, so one is recorded even for a
+  // descent without splits; nothing can cite it, so write_unsat drops it.
   if (!searching_) {
     search_begin_ = events_.size();
     events_.push_back({Kind::Descent, -1, -1, -1, {}});
@@ -116,15 +116,20 @@ std::vector<int> ProofWriter::lemma_numbers(std::vector<std::uint8_t>& keep) con
     std::size_t begin = 0, end = 0;  // [Lemma, EndLemma]
   };
   std::vector<Span> spans;
-  std::vector<int> owner(events_.size(), -1);  // the lemma an event lies in, -1 for the body
+  std::vector<std::uint8_t> needed;
+  bool inside = false;
   for (std::size_t e = 0; e < events_.size(); ++e) {
-    if (events_[e].kind == Kind::Lemma) spans.push_back({e, e});
-    if (!spans.empty() && spans.back().end == spans.back().begin) owner[e] = static_cast<int>(spans.size()) - 1;
-    if (events_[e].kind == Kind::EndLemma) spans.back().end = e;
-  }
-  std::vector<std::uint8_t> needed(spans.size(), 0);
-  for (std::size_t e = 0; e < events_.size(); ++e) {
-    if (events_[e].kind == Kind::Nogood && owner[e] < 0) needed[static_cast<std::size_t>(events_[e].a)] = 1;
+    const Kind kind = events_[e].kind;
+    if (kind == Kind::Lemma) {
+      spans.push_back({e, e});
+      needed.push_back(0);
+      inside = true;
+    }
+    if (kind == Kind::EndLemma) {
+      spans.back().end = e;
+      inside = false;
+    }
+    if (kind == Kind::Nogood && !inside) needed[static_cast<std::size_t>(events_[e].a)] = 1;  // cited by the body
   }
   for (std::size_t k = spans.size(); k-- > 0;) {
     if (needed[k] == 0) continue;

@@ -320,6 +320,9 @@ class Search {
   // Applies the nogoods completed by the changes on the trail from `from` on
   // (and by their own consequences), to a fixpoint.
   PcOutcome apply_nogoods(std::size_t from, SolveStats& stats);
+  // R ← R ∩ allowed for one consequence (traced), then propagates; a
+  // consequence that already holds changes nothing.
+  PcOutcome apply_consequence(const detail::NogoodConsequence& c, SolveStats& stats);
 
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::thread worker_;  // last: joined (by stop_worker) before anything it uses goes
@@ -546,6 +549,13 @@ void Search::record_nogoods(std::vector<detail::LearntNogood>& out) const {
   }
 }
 
+PcOutcome Search::apply_consequence(const detail::NogoodConsequence& c, SolveStats& stats) {
+  if (c.allowed.contains(net_.at(c.i, c.j))) return {};
+  ++stats.nogood_prunings;
+  if (tracer_ != nullptr) tracer_->nogood(c.lemma, c.depth);
+  return pc_.restrict(c.i, c.j, c.allowed);
+}
+
 PcOutcome Search::apply_nogoods(std::size_t from, SolveStats& stats) {
   for (std::size_t t = from; t < pc_.mark(); ++t) {
     const auto [a, b] = pc_.changed_edge(t);
@@ -553,10 +563,7 @@ PcOutcome Search::apply_nogoods(std::size_t from, SolveStats& stats) {
     while (!fired_.empty()) {
       const detail::NogoodConsequence c = fired_.back();
       fired_.pop_back();
-      if (c.allowed.contains(net_.at(c.i, c.j))) continue;
-      ++stats.nogood_prunings;
-      if (tracer_ != nullptr) tracer_->nogood(c.lemma, c.depth);
-      const PcOutcome outcome = pc_.restrict(c.i, c.j, c.allowed);
+      const PcOutcome outcome = apply_consequence(c, stats);
       if (!outcome.consistent) {
         fired_.clear();
         return outcome;
@@ -621,25 +628,18 @@ SolveResult Search::run() {
     ++result.stats.restarts;
     backtracks_at_restart = result.stats.backtracks;
     const std::size_t before = pc_.mark();
+    PcOutcome outcome;
     for (auto& [conditions, consequence] : learnt) {
       ++result.stats.nogoods;
       // Empty conditions: a fact about the root itself.
       if (!conditions.empty() && !nogoods_->add(std::move(conditions), consequence, net_)) continue;
-      if (consequence.allowed.contains(net_.at(consequence.i, consequence.j))) continue;
-      ++result.stats.nogood_prunings;
-      if (tracer_ != nullptr) tracer_->nogood(consequence.lemma, consequence.depth);
-      const PcOutcome outcome = pc_.restrict(consequence.i, consequence.j, consequence.allowed);
-      if (!outcome.consistent) {
-        if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
-        return false;
-      }
+      outcome = apply_consequence(consequence, result.stats);
+      if (!outcome.consistent) break;
     }
-    if (nogoods_) {
-      const PcOutcome outcome = apply_nogoods(before, result.stats);
-      if (!outcome.consistent) {
-        if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
-        return false;
-      }
+    if (outcome.consistent && nogoods_) outcome = apply_nogoods(before, result.stats);
+    if (!outcome.consistent) {
+      if (tracer_ != nullptr) tracer_->empty(outcome.empty_i, outcome.empty_j);
+      return false;
     }
     root_mark = pc_.mark();
     return true;
