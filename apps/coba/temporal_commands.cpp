@@ -41,6 +41,7 @@ struct SolveCommandOptions {
   bool no_restarts = false;
   bool no_nogoods = false;
   std::uint64_t restart_unit = SolveOptions{}.restart_unit;
+  double second_search = SolveOptions{}.second_search_s;
   std::string scope = "chordal";
 };
 
@@ -164,6 +165,7 @@ int run_solve(const SolveCommandOptions& opt) {
   options.restarts = !opt.no_restarts;
   options.nogoods = !opt.no_nogoods;
   options.restart_unit = opt.restart_unit;
+  options.second_search_s = opt.second_search;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
   Network input;
   for (const auto& [file, list] : nets) {
@@ -181,9 +183,9 @@ int run_solve(const SolveCommandOptions& opt) {
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
       fmt::print("{{\"file\": {}, \"name\": {}, \"consistent\": {}, \"status\": \"{}\", \"seconds\": {:.6f}, "
                  "\"nodes\": {}, \"backtracks\": {}, \"restarts\": {}, \"nogoods\": {}, \"nogood_prunings\": {}, \"split_edges\": {}, \"scope_edges\": {}, "
-                 "\"basic_splits\": {}, \"local_search_moves\": {}, \"found_by_local_search\": {}, \"revisions\": {}{}}}\n",
+                 "\"basic_splits\": {}, \"local_search_moves\": {}, \"found_by_local_search\": {}, \"second_search\": {}, \"revisions\": {}{}}}\n",
                  json_string(file), json_string(input.name), verdict, to_string(result.status), s.seconds, s.nodes,
-                 s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.found_by_local_search, s.pc.revisions,
+                 s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.scope_edges, s.basic_splits, s.local_search_moves, s.found_by_local_search, s.decided_by_second_search, s.pc.revisions,
                  result.reason.empty() ? "" : ", \"reason\": " + json_string(result.reason));
     } else {
       const char* verdict = result.status == SolveStatus::Consistent ? "1"
@@ -194,9 +196,9 @@ int run_solve(const SolveCommandOptions& opt) {
     if (opt.stats) {
       fmt::print(std::cerr,
                  "nodes: {}\nbacktracks: {}\nrestarts: {}\nnogoods: {}\nnogood_prunings: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
-                 "local_search_moves: {}\nfound_by_local_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
+                 "local_search_moves: {}\nfound_by_local_search: {}\ndecided_by_second_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
                  s.nodes, s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.realisation_attempts, s.basic_splits, s.local_search_moves,
-                 s.found_by_local_search ? 1 : 0, s.pc.edges_processed,
+                 s.found_by_local_search ? 1 : 0, s.decided_by_second_search ? 1 : 0, s.pc.edges_processed,
                  s.pc.revisions, s.seconds);
     }
     if (result.status == SolveStatus::Consistent) {
@@ -272,8 +274,14 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not run min-conflicts local search (it joins at the first restart or after 20 ms)");
   sv->add_option("--threads", solve_opt->threads,
-                 "2: the local search runs in its own thread beside the tree search; 1: they take turns in one")
+                 "2: a second thread runs a second tree search (see --second-search), then the local search, "
+                 "beside the tree search; 1: the tree search and the local search take turns in one")
       ->check(CLI::Range(1, 2))
+      ->capture_default_str();
+  sv->add_option("--second-search", solve_opt->second_search,
+                 "With --threads 2: seconds the second thread runs a second tree search (half the restart unit) "
+                 "before the local search; the first to decide answers (0: none; not with --proof)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
   sv->add_flag("--no-nogoods", solve_opt->no_nogoods, "Do not learn nogoods at restarts");

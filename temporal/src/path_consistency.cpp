@@ -28,6 +28,14 @@ PathConsistency::PathConsistency(Network& net, ProofTracer* tracer, PcScope scop
   if (scope == PcScope::Chordal) triangulate();
 }
 
+PathConsistency::PathConsistency(Network& net, ProofTracer* tracer, std::vector<std::uint64_t> scope_rows)
+    : PathConsistency(net, tracer, PcScope::Complete) {
+  if (scope_rows.empty()) return;
+  if (scope_rows.size() != constrained_.size()) throw std::invalid_argument("path consistency: scope of another size");
+  complete_ = false;
+  scope_ = std::move(scope_rows);
+}
+
 // Chordal completion by min-degree elimination: eliminating a vertex joins
 // its remaining neighbours pairwise (the fill edges).
 void PathConsistency::triangulate() {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -195,8 +196,18 @@ std::uint64_t luby(std::uint64_t i) {
 
 class Search {
  public:
-  Search(const Network& input, const SolveOptions& options, ProofTracer* tracer)
-      : net_(input), options_(options), tracer_(tracer), pc_(net_, tracer, options.scope), alg_(algebra()) {}
+  // `cancel`: set by the search this one is the second search of, once it
+  // needs no answer from this one any more.
+  Search(const Network& input, const SolveOptions& options, ProofTracer* tracer,
+         const std::atomic<bool>* cancel = nullptr)
+      : net_(input), options_(options), tracer_(tracer), cancel_(cancel), pc_(net_, tracer, options.scope),
+        alg_(algebra()) {}
+  // A second search: from another search's root closure and its scope, so
+  // neither the triangulation nor the closure is done again.
+  Search(const Network& root_closure, std::vector<std::uint64_t> scope_rows, const SolveOptions& options,
+         const std::atomic<bool>* cancel)
+      : net_(root_closure), options_(options), tracer_(nullptr), cancel_(cancel),
+        pc_(net_, nullptr, std::move(scope_rows)), alg_(algebra()), input_closed_(true) {}
 
   Search(const Search&) = delete;
   Search& operator=(const Search&) = delete;
@@ -221,7 +232,7 @@ class Search {
   // it found endpoints, which are then in `result`.
   bool try_local_search(std::uint64_t moves, double seconds, SolveResult& result) {
     const auto begin = std::chrono::steady_clock::now();
-    const bool found = local_->run(moves, seconds);
+    const bool found = local_->run(moves, seconds, cancel_);
     local_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (!found) return false;
     std::vector<Endpoints> endpoints = local_->solution();
@@ -231,10 +242,15 @@ class Search {
     result.stats.found_by_local_search = true;
     return true;
   }
-  // Sets the local search up at the root closure (net_ must be at the root)
-  // and gives it its first budget, in this thread or (threads >= 2) in the
-  // worker; true when it realised the network here.
-  bool join_local_search(SolveResult& result);
+  // Sets the helpers up at the root closure (net_ must be at the root): the
+  // local search, given its first budget in this thread, or (threads >= 2)
+  // the worker with the second search and the local search. True when the
+  // local search realised the network here.
+  bool join_helpers(SolveResult& result);
+  bool joined_ = false;
+  // The root closure, kept when a worker will take it (threads >= 2), so
+  // that joining it costs the tree search no restart. Else empty.
+  Network root_;
   bool pick_ord_horn_split(Frame& frame);
   // Phases (edge i < j, row-major): the part of the label a solution is
   // believed to use — first the basic relation of the local search's last
@@ -246,25 +262,44 @@ class Search {
   void phases_from(const std::vector<Endpoints>& ends);
   void phases_from_local_search() { phases_from(local_->solution()); }
 
-  // The portfolio (options.threads >= 2): the local search in its own
-  // thread. It publishes its configuration every kPublishMoves moves; the
-  // tree search takes the newest one at each restart, and polls `found` at
-  // every node. Only the worker touches local_ until stop_worker() joined it.
+  // The portfolio (options.threads >= 2): a worker thread that first runs a
+  // second tree search (second_search_options()) for up to
+  // options.second_search_s, then the local search. The local search
+  // publishes its configuration every kPublishMoves moves; the tree search
+  // takes the newest one at each restart, and polls `found` at every node.
+  // Only the worker touches local_ until stop_worker() joined it.
   struct Portfolio {
     std::atomic<bool> stop{false};
-    std::atomic<bool> found{false};  // set (release) after `solution` is written
-    std::vector<Endpoints> solution;
+    std::atomic<bool> found{false};  // set (release) after `solution` or `second` is written
+    std::vector<Endpoints> solution;  // the local search's, when it realised the network
+    std::vector<std::uint64_t> scope;  // the tree search's at the root, for the second search
+    // The second search's answer when it decided (status not Unknown), or
+    // what it threw.
+    SolveResult second;
+    std::exception_ptr failure;
     std::mutex mutex;                // guards latest and fresh
     std::vector<Endpoints> latest;
     bool fresh = false;
     std::atomic<bool> published{false};  // set once the first configuration is in `latest`
   };
   static constexpr std::uint64_t kPublishMoves = 1U << 12;
-  // Starts the worker; its first configuration comes after `first_moves`.
+  // Starts the worker; the local search's first configuration comes after
+  // `first_moves` of its moves.
   void start_worker(std::uint64_t first_moves);
   void stop_worker();
-  // True when the worker realised the network (endpoints then in `result`).
-  bool worker_found(SolveResult& result);
+  // True when the worker decided the network: `result` then holds the
+  // answer (the second search's result, stats included, or the local
+  // search's endpoints).
+  bool worker_decided(SolveResult& result);
+  // Whether this search runs a second one, and how: restart unit halved (two
+  // Luby schedules of different units part ways at the first restart), no
+  // local search, the budget's time limit. A proof can only follow one
+  // search, so a traced search has none.
+  [[nodiscard]] bool wants_second_search() const {
+    return options_.threads >= 2 && options_.restarts && options_.second_search_s > 0.0 && tracer_ == nullptr &&
+           cancel_ == nullptr;
+  }
+  [[nodiscard]] SolveOptions second_search_options() const;
   void phases_from_worker();
   std::unique_ptr<Portfolio> portfolio_;
   bool worker_checked_ = false;
@@ -284,13 +319,16 @@ class Search {
   // solutions of large tight networks, and the search follows its phases.
   static constexpr double kLocalShare = 0.5;
   static constexpr double kLocalSearchDelay = 0.02;  // seconds
+  static constexpr double kSecondSearchDelay = 0.005;  // seconds
   [[nodiscard]] double seconds_since_start() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
   SolveOptions options_;
   ProofTracer* tracer_;
+  const std::atomic<bool>* cancel_;
   PathConsistency pc_;
   const Algebra& alg_;
+  bool input_closed_ = false;  // net_ is a root closure already (a second search's)
   std::vector<Edge> candidates_;
   int lemmas_ = 0;  // restarts that learnt (each a lemma of the proof)
   // Refutation counts: per variable, and per edge (i < j, row-major).
@@ -328,9 +366,39 @@ class Search {
   std::thread worker_;  // last: joined (by stop_worker) before anything it uses goes
 };
 
+SolveOptions Search::second_search_options() const {
+  SolveOptions second = options_;
+  second.threads = 1;
+  second.local_search = false;
+  second.restart_unit = std::max<std::uint64_t>(options_.restart_unit / 2, 1);
+  const double left = options_.time_limit_s > 0.0 ? options_.time_limit_s - seconds_since_start() : 0.0;
+  second.time_limit_s = left > 0.0 ? std::min(left, options_.second_search_s) : options_.second_search_s;
+  return second;
+}
+
 void Search::start_worker(std::uint64_t first_moves) {
   portfolio_ = std::make_unique<Portfolio>();
-  worker_ = std::thread([this, p = portfolio_.get(), first_moves] {
+  const bool second = wants_second_search() && !root_.sorts.empty();
+  if (second) portfolio_->scope = pc_.scope_rows();
+  const SolveOptions second_options = second_search_options();
+  worker_ = std::thread([this, p = portfolio_.get(), first_moves, second, second_options] {
+    if (second) {
+      // On the root closure (root_), which this search no longer changes.
+      try {
+        Search search(root_, std::move(p->scope), second_options, &p->stop);
+        SolveResult answer = search.run();
+        if (answer.status != SolveStatus::Unknown) {
+          p->second = std::move(answer);
+          p->found.store(true, std::memory_order_release);
+          return;
+        }
+      } catch (...) {
+        p->failure = std::current_exception();
+        p->found.store(true, std::memory_order_release);
+        return;
+      }
+    }
+    if (!local_) return;
     std::uint64_t moves = first_moves;
     while (!p->stop.load(std::memory_order_relaxed)) {
       const bool done = local_->run(moves, 0.0, &p->stop);
@@ -357,9 +425,18 @@ void Search::stop_worker() {
   worker_.join();
 }
 
-bool Search::worker_found(SolveResult& result) {
+bool Search::worker_decided(SolveResult& result) {
   if (worker_checked_ || !portfolio_ || !portfolio_->found.load(std::memory_order_acquire)) return false;
   worker_checked_ = true;  // a wrong claim (a bug) is checked once, then ignored
+  if (portfolio_->failure) {
+    stop_worker();
+    std::rethrow_exception(portfolio_->failure);
+  }
+  if (portfolio_->second.status != SolveStatus::Unknown) {
+    result = std::move(portfolio_->second);
+    result.stats.decided_by_second_search = true;
+    return true;
+  }
   if (!satisfies(guide_, portfolio_->solution)) return false;
   result.status = SolveStatus::Consistent;
   result.endpoints = portfolio_->solution;
@@ -367,26 +444,29 @@ bool Search::worker_found(SolveResult& result) {
   return true;
 }
 
-bool Search::join_local_search(SolveResult& result) {
+bool Search::join_helpers(SolveResult& result) {
+  joined_ = true;
   // Min-conflicts with breakout weights over every pair the closure
   // constrains: the input's pairs with their closed labels and the implied
   // relations of the closure (fill edges in a chordal scope). The implied
   // ones make each move dearer but guide it far better on tight networks
   // (A(500, 9.5, 6.5): 8 of 10 found within 2M moves, against 4 over the
-  // input's pairs alone). It can only ever find solutions.
-  guide_ = make_network(net_.sorts, net_.name);
-  for (int i = 0; i < net_.size(); ++i) {
-    for (int j = i + 1; j < net_.size(); ++j) {
-      if (net_.at(i, j) != Relation::universal(net_.pair(i, j))) assign(guide_, i, j, net_.at(i, j));
+  // input's pairs alone). It can only ever find solutions. The second
+  // search starts from the same network.
+  const Network& root = root_.sorts.empty() ? net_ : root_;
+  guide_ = make_network(root.sorts, root.name);
+  for (int i = 0; i < root.size(); ++i) {
+    for (int j = i + 1; j < root.size(); ++j) {
+      if (root.at(i, j) != Relation::universal(root.pair(i, j))) assign(guide_, i, j, root.at(i, j));
     }
   }
-  local_ = std::make_unique<LocalSearch>(guide_);
-  const std::uint64_t first_moves = 4 * local_->pairs();
+  if (options_.local_search) local_ = std::make_unique<LocalSearch>(guide_);
+  const std::uint64_t first_moves = local_ ? 4 * local_->pairs() : 0;
   if (options_.threads >= 2) {
     // The tree search goes on; the local search's first configuration
     // restarts it with its phases.
     start_worker(first_moves);
-    awaiting_first_phases_ = options_.restarts;
+    awaiting_first_phases_ = options_.restarts && local_;
     return false;
   }
   if (try_local_search(first_moves, 0.0, result)) return true;
@@ -419,11 +499,12 @@ bool Search::limit_reached(SolveResult& result) {
     result.reason = "node limit reached";
     return true;
   }
-  if (options_.time_limit_s > 0.0 && (result.stats.nodes & 63U) == 0) {
-    if (seconds_since_start() >= options_.time_limit_s) {
-      result.reason = "time limit reached";
-      return true;
-    }
+  // Every node: a clock read costs tens of nanoseconds, a node of a large
+  // network milliseconds (checking every 64th overshot a 0.1 s limit by
+  // 0.3 s at n = 1000).
+  if (options_.time_limit_s > 0.0 && seconds_since_start() >= options_.time_limit_s) {
+    result.reason = "time limit reached";
+    return true;
   }
   return false;
 }
@@ -577,6 +658,10 @@ SolveResult Search::run() {
   SolveResult result;
   auto finish = [&](SolveStatus status) {
     stop_worker();
+    if (result.stats.decided_by_second_search) {
+      result.stats.seconds = seconds_since_start();  // the wall time of the whole portfolio
+      return result;
+    }
     if (local_) result.stats.local_search_moves = local_->moves();
     if (result.status != SolveStatus::Consistent) result.status = status;
     result.stats.pc = pc_.stats();
@@ -584,7 +669,7 @@ SolveResult Search::run() {
     return result;
   };
 
-  const PcOutcome first = pc_.close();
+  const PcOutcome first = input_closed_ ? PcOutcome{} : pc_.close();
   if (!first.consistent) {
     if (tracer_ != nullptr) tracer_->empty(first.empty_i, first.empty_j);
     return finish(SolveStatus::Inconsistent);
@@ -651,9 +736,13 @@ SolveResult Search::run() {
   // thread of its own it still slowed the tree search by a third), while
   // planted n = 1000 networks, which it realises in 0.15 s, would wait
   // seconds for a restart.
-  const bool wants_local_search = options_.local_search && !candidates_.empty();
+  // The second search joins with it (the worker runs both, one after the
+  // other): the networks it is for take longer than the delay.
+  const bool wants_helpers = (options_.local_search || wants_second_search()) && !candidates_.empty();
+  if (wants_helpers && options_.threads >= 2) root_ = net_;
+  const double join_delay = wants_second_search() ? kSecondSearchDelay : kLocalSearchDelay;
   // Without restarts there is one descent: the local search starts with it.
-  if (wants_local_search && !options_.restarts && join_local_search(result)) return finish(SolveStatus::Consistent);
+  if (wants_helpers && !options_.restarts && join_helpers(result)) return finish(SolveStatus::Consistent);
 
   for (;;) {
     // At a consistent node: open the next split, or realise and stop.
@@ -677,14 +766,22 @@ SolveResult Search::run() {
         frames_.pop_back();
         continue;
       }
-      if (worker_found(result)) return finish(SolveStatus::Consistent);
+      if (worker_decided(result)) return finish(result.status);
+      if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+        result.reason = "stopped: the other search of the portfolio answered";
+        return finish(SolveStatus::Unknown);
+      }
       if (limit_reached(result)) return finish(SolveStatus::Unknown);
-      if (!local_ && wants_local_search && options_.restarts && seconds_since_start() >= kLocalSearchDelay) {
-        // The local search works on the root closure: back to the root, and
-        // descend again (in one thread, guided by its phases).
-        if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
-        if (join_local_search(result)) return finish(SolveStatus::Consistent);
-        break;
+      if (!joined_ && wants_helpers && options_.restarts && seconds_since_start() >= join_delay) {
+        if (!root_.sorts.empty()) {
+          join_helpers(result);  // the worker starts from root_; this search goes on
+        } else {
+          // In one thread the local search works on the root closure: back to
+          // the root, and descend again, guided by its phases.
+          if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
+          if (join_helpers(result)) return finish(SolveStatus::Consistent);
+          break;
+        }
       }
       if (awaiting_first_phases_ && portfolio_->published.load(std::memory_order_acquire)) {
         // The local search's first configuration: descend again, guided by
@@ -721,8 +818,8 @@ SolveResult Search::run() {
       if (options_.restarts && result.stats.backtracks - backtracks_at_restart >= budget) {
         if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         budget = unit * luby(++luby_index);
-        if (!local_ && wants_local_search) {
-          if (join_local_search(result)) return finish(SolveStatus::Consistent);
+        if (!joined_ && wants_helpers) {
+          if (join_helpers(result)) return finish(SolveStatus::Consistent);
         } else if (portfolio_) {
           phases_from_worker();
         } else if (local_) {

@@ -69,6 +69,34 @@ TEST(Cli, SolveReadsAPipe) {
   EXPECT_NE(error.output.find("/dev/stdin:4: unknown relation \"foo\""), std::string::npos) << error.output;
 }
 
+// The first letter of each network's "consistent" value in --json output
+// (t, f or n), in order.
+std::string verdicts(const std::string& out) {
+  std::string v;
+  for (std::size_t at = out.find("\"consistent\": "); at != std::string::npos; at = out.find("\"consistent\": ", at + 1)) {
+    v += out[at + 14];
+  }
+  return v;
+}
+
+TEST(Cli, SolveRunsASecondSearchUnlessTold) {
+  // --second-search 0 turns the portfolio's second tree search off; with or
+  // without it the answers are the same, and --json says which search
+  // decided. Bad budgets are refused.
+  const std::string file = (scratch() / "second.gqr").string();
+  ASSERT_EQ(run("temporal gen --model nebel -n 60 -d 9.5 -l 6.5 -c 6 -s 3 -o " + file).code, 0);
+  const CommandRun with = run("temporal solve --json --no-local-search --restart-unit 4 --second-search 100 " + file);
+  const CommandRun without = run("temporal solve --json --no-local-search --restart-unit 4 --second-search 0 " + file);
+  ASSERT_EQ(with.code, 0) << with.output;
+  ASSERT_EQ(without.code, 0) << without.output;
+  EXPECT_EQ(verdicts(with.output), verdicts(without.output));
+  EXPECT_EQ(verdicts(with.output).size(), 6U);
+  EXPECT_EQ(without.output.find("\"second_search\": true"), std::string::npos) << without.output;
+  EXPECT_NE(with.output.find("\"second_search\": "), std::string::npos) << with.output;
+  const CommandRun negative = run("temporal solve --second-search -1 " + file);
+  EXPECT_EQ(negative.code, 2) << negative.output;
+}
+
 TEST(Cli, SolveLearnsNogoodsUnlessTold) {
   // A(40, 9.5, 6.5) restarting after every backtrack: the search learns
   // nogoods; --no-nogoods gives the same answers without.
@@ -78,13 +106,6 @@ TEST(Cli, SolveLearnsNogoodsUnlessTold) {
   const CommandRun without = run("temporal solve --json --no-local-search --restart-unit 1 --no-nogoods " + file);
   ASSERT_EQ(with.code, 0) << with.output;
   ASSERT_EQ(without.code, 0) << without.output;
-  auto verdicts = [](const std::string& out) {
-    std::string v;
-    for (std::size_t at = out.find("\"consistent\": "); at != std::string::npos; at = out.find("\"consistent\": ", at + 1)) {
-      v += out[at + 14];
-    }
-    return v;
-  };
   EXPECT_EQ(verdicts(with.output), verdicts(without.output));
   EXPECT_EQ(verdicts(with.output).size(), 6U);
   auto learnt = [](const std::string& out) {

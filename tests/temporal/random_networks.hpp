@@ -3,14 +3,27 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "coba/temporal/algebra.hpp"
+#include "coba/temporal/io.hpp"
 #include "coba/temporal/network.hpp"
 #include "coba/temporal/random.hpp"
 
 namespace coba::temporal::testing {
+
+// Writes a failing network to the build folder; returns the one-line rerun
+// command for the failure message.
+inline std::string rerun_hint(const Network& net, const std::string& tag) {
+  const auto path = std::filesystem::path(COBA_BINARY_DIR) / ("failing-network-" + tag + ".gqr");
+  std::ofstream out(path);
+  write_gqr(out, net);
+  return tag + "; network written to " + path.string() + "; rerun: coba temporal solve --restart-unit 1 " +
+         path.string();
+}
 
 // A random network of intervals and points: `points` of the n variables
 // (chosen at random) are time points; each pair is constrained with

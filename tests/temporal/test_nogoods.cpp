@@ -26,18 +26,11 @@ namespace {
 using detail::NogoodCondition;
 using detail::NogoodConsequence;
 using detail::NogoodStore;
+using testing::rerun_hint;
 
 constexpr Relation kBefore = Relation::basic(allen::kBefore);
 constexpr Relation kMeets = Relation::basic(allen::kMeets);
 constexpr Relation kDuring = Relation::basic(allen::kDuring);
-
-std::string rerun_hint(const Network& net, const std::string& tag) {
-  const auto path = std::filesystem::path(COBA_BINARY_DIR) / ("failing-network-" + tag + ".gqr");
-  std::ofstream out(path);
-  write_gqr(out, net);
-  return tag + "; network written to " + path.string() + "; rerun: coba temporal solve --restart-unit 1 " +
-         path.string();
-}
 
 TEST(NogoodStore, FiresOnlyOnceEveryConditionHolds) {
   Network net = make_interval_network(4, "store");

@@ -46,6 +46,9 @@ class PathConsistency {
   /// triangulates the graph of `net`'s constrained pairs (min-degree
   /// elimination); later restrictions must stay on its edges.
   explicit PathConsistency(Network& net, ProofTracer* tracer = nullptr, PcScope scope = PcScope::Complete);
+  /// Works on `net` with the scope another engine computed (scope_rows() of
+  /// an engine over a network of the same size): no triangulation.
+  PathConsistency(Network& net, ProofTracer* tracer, std::vector<std::uint64_t> scope_rows);
 
   /// Queues every constrained edge and propagates: the closure of the network.
   PcOutcome close();
@@ -68,6 +71,8 @@ class PathConsistency {
   [[nodiscard]] bool in_scope(int i, int j) const;
   /// Number of edges i < j in scope (n(n-1)/2 for the complete graph).
   [[nodiscard]] std::size_t scope_edges() const;
+  /// Row i, bit k: (i, k) in scope; empty for the complete graph.
+  [[nodiscard]] const std::vector<std::uint64_t>& scope_rows() const { return scope_; }
   /// Switches to the complete graph (from now on, classic PC).
   void widen_to_complete();
   [[nodiscard]] const Network& network() const { return net_; }

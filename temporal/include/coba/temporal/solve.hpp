@@ -48,12 +48,23 @@ struct SolveOptions {
   /// search decides quickly do not pay for it.
   bool local_search = true;
   /// 1: the local search and the tree search take turns in one thread (the
-  /// local search gets half the time). 2 or more: the local search runs in a
-  /// thread of its own beside the tree search (a portfolio), hands it fresh
-  /// phases at every restart and ends the solve as soon as it realises the
-  /// network. Same answers either way; a second core halves the wall time of
-  /// networks where both are needed.
+  /// local search gets half the time). 2 or more: a worker thread beside the
+  /// tree search (a portfolio) runs the second search (second_search_s),
+  /// then the local search, which hands the tree search fresh phases at
+  /// every restart; whichever decides first ends the solve. Same answers
+  /// either way; a second core halves the wall time of networks where both
+  /// are needed.
   int threads = 1;
+  /// With threads >= 2 and restarts, and no proof being traced: before the
+  /// local search, the worker thread runs a second tree search for up to
+  /// this many seconds (0: none), from the root closure, with half the
+  /// restart unit and no local search. Whichever search decides first
+  /// answers. Run times of one search are heavy-tailed and two Luby
+  /// schedules part ways at the first restart, so the first of two answers
+  /// comes much sooner than one's (A(100, 9.5, 6.5), 200 networks: the sum
+  /// of the faster of the two is 5.2 s, against 9.2 and 10.8 s for each);
+  /// after the budget, the local search's phases are worth more (A(500)).
+  double second_search_s = 0.1;
   /// Triangles revised during search: Chordal (partial path consistency on a
   /// chordal completion; cheap nodes) or Complete (classic PC; stronger
   /// pruning, dearer nodes).
@@ -70,6 +81,8 @@ struct SolveStats {
   std::uint64_t widenings = 0;     ///< times the search fell back to the complete graph
   std::uint64_t local_search_moves = 0;
   bool found_by_local_search = false;  ///< Consistent, and the local search (not the tree search) realised it
+  /// The second search of the portfolio decided (the other counts are its own).
+  bool decided_by_second_search = false;
   std::uint64_t split_edges = 0;   ///< edges not ORD-Horn after the first closure
   std::uint64_t realisation_attempts = 0;
   std::uint64_t basic_splits = 0;  ///< edges split into basics during realisation
