@@ -167,16 +167,8 @@ int run_solve(const SolveCommandOptions& opt) {
   options.restart_unit = opt.restart_unit;
   options.second_search_s = opt.second_search;
   options.scope = opt.scope == "complete" ? PcScope::Complete : PcScope::Chordal;
-  Network input;
-  for (const auto& [file, list] : nets) {
-    make_dense(list, input);
-    std::unique_ptr<ProofWriter> writer;
-    if (proof) writer = std::make_unique<ProofWriter>(input);
-    const SolveResult result = solve(input, options, writer.get());
-    if (writer) {
-      if (result.status == SolveStatus::Consistent) writer->write_sat(proof->stream(), result.endpoints);
-      if (result.status == SolveStatus::Inconsistent) writer->write_unsat(proof->stream());
-    }
+  // What is printed for one decided network.
+  auto report = [&](const std::string& file, const Network& input, const SolveResult& result) {
     const SolveStats& s = result.stats;
     if (opt.json) {
       const char* verdict = result.status == SolveStatus::Consistent ? "true"
@@ -213,6 +205,28 @@ int run_solve(const SolveCommandOptions& opt) {
         fmt::print("{}", text.str());
       }
     }
+  };
+  if (proof || options.threads < 2 || nets.size() < 2) {
+    Network input;
+    for (const auto& [file, list] : nets) {
+      make_dense(list, input);
+      std::unique_ptr<ProofWriter> writer;
+      if (proof) writer = std::make_unique<ProofWriter>(input);
+      const SolveResult result = solve(input, options, writer.get());
+      if (writer) {
+        if (result.status == SolveStatus::Consistent) writer->write_sat(proof->stream(), result.endpoints);
+        if (result.status == SolveStatus::Inconsistent) writer->write_unsat(proof->stream());
+      }
+      report(file, input, result);
+    }
+  } else {
+    // Networks are independent: two at a time, each on its own core; the last
+    // one running takes the core the other leaves idle for its worker.
+    solve_many(
+        nets.size(), [&](std::size_t index, Network& out) { make_dense(nets[index].second, out); }, options,
+        [&](std::size_t index, const Network& input, const SolveResult& result) {
+          report(nets[index].first, input, result);
+        });
   }
   std::string error;
   if (proof && !proof->commit(error)) {
@@ -274,8 +288,9 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not run min-conflicts local search (it joins at the first restart or after 20 ms)");
   sv->add_option("--threads", solve_opt->threads,
-                 "2: a second thread runs a second tree search (see --second-search), then the local search, "
-                 "beside the tree search; 1: the tree search and the local search take turns in one")
+                 "2: networks are decided two at a time, and a search left alone takes the idle core for a "
+                 "second tree search (see --second-search), then the local search; 1: one thread, where the "
+                 "tree search and the local search take turns (--proof: one network at a time)")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sv->add_option("--second-search", solve_opt->second_search,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -242,11 +243,18 @@ class Search {
     result.stats.found_by_local_search = true;
     return true;
   }
-  // Sets the helpers up at the root closure (net_ must be at the root): the
-  // local search, given its first budget in this thread, or (threads >= 2)
-  // the worker with the second search and the local search. True when the
-  // local search realised the network here.
-  bool join_helpers(SolveResult& result);
+  // Sets the helpers up at the root closure (root_, or net_ at the root):
+  // the local search, given its first budget in this thread, or (with a
+  // worker) the worker with the second search and the local search. True
+  // when the local search realised the network here.
+  bool join_helpers(SolveResult& result, bool with_worker);
+  // A core for the worker: always, without a pool.
+  bool take_core() {
+    if (options_.cores == nullptr) return true;
+    holds_core_ = options_.cores->try_take();
+    return holds_core_;
+  }
+  bool holds_core_ = false;
   bool joined_ = false;
   // The root closure, kept when a worker will take it (threads >= 2), so
   // that joining it costs the tree search no restart. Else empty.
@@ -420,9 +428,14 @@ void Search::start_worker(std::uint64_t first_moves) {
 }
 
 void Search::stop_worker() {
-  if (!worker_.joinable()) return;
-  portfolio_->stop.store(true, std::memory_order_relaxed);
-  worker_.join();
+  if (worker_.joinable()) {
+    portfolio_->stop.store(true, std::memory_order_relaxed);
+    worker_.join();
+  }
+  if (holds_core_) {
+    options_.cores->give_back();
+    holds_core_ = false;
+  }
 }
 
 bool Search::worker_decided(SolveResult& result) {
@@ -444,7 +457,7 @@ bool Search::worker_decided(SolveResult& result) {
   return true;
 }
 
-bool Search::join_helpers(SolveResult& result) {
+bool Search::join_helpers(SolveResult& result, bool with_worker) {
   joined_ = true;
   // Min-conflicts with breakout weights over every pair the closure
   // constrains: the input's pairs with their closed labels and the implied
@@ -462,13 +475,14 @@ bool Search::join_helpers(SolveResult& result) {
   }
   if (options_.local_search) local_ = std::make_unique<LocalSearch>(guide_);
   const std::uint64_t first_moves = local_ ? 4 * local_->pairs() : 0;
-  if (options_.threads >= 2) {
+  if (with_worker) {
     // The tree search goes on; the local search's first configuration
     // restarts it with its phases.
     start_worker(first_moves);
     awaiting_first_phases_ = options_.restarts && local_;
     return false;
   }
+  if (!local_) return false;
   if (try_local_search(first_moves, 0.0, result)) return true;
   phases_from_local_search();
   return false;
@@ -742,7 +756,12 @@ SolveResult Search::run() {
   if (wants_helpers && options_.threads >= 2) root_ = net_;
   const double join_delay = wants_second_search() ? kSecondSearchDelay : kLocalSearchDelay;
   // Without restarts there is one descent: the local search starts with it.
-  if (wants_helpers && !options_.restarts && join_helpers(result)) return finish(SolveStatus::Consistent);
+  if (wants_helpers && !options_.restarts) {
+    const bool with_worker = options_.threads >= 2 && take_core();
+    if ((with_worker || options_.local_search) && join_helpers(result, with_worker)) {
+      return finish(SolveStatus::Consistent);
+    }
+  }
 
   for (;;) {
     // At a consistent node: open the next split, or realise and stop.
@@ -773,15 +792,22 @@ SolveResult Search::run() {
       }
       if (limit_reached(result)) return finish(SolveStatus::Unknown);
       if (!joined_ && wants_helpers && options_.restarts && seconds_since_start() >= join_delay) {
-        if (!root_.sorts.empty()) {
-          join_helpers(result);  // the worker starts from root_; this search goes on
-        } else {
-          // In one thread the local search works on the root closure: back to
+        if (!root_.sorts.empty() && take_core()) {
+          join_helpers(result, true);  // the worker starts from root_; this search goes on
+        } else if (options_.local_search && seconds_since_start() >= kLocalSearchDelay) {
+          // In this thread the local search works on the root closure: back to
           // the root, and descend again, guided by its phases.
           if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
-          if (join_helpers(result)) return finish(SolveStatus::Consistent);
+          if (join_helpers(result, false)) return finish(SolveStatus::Consistent);
           break;
         }
+      }
+      if (joined_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
+          options_.cores->any_free() && take_core()) {
+        // A core came free (no other network is left to start): the worker
+        // takes the local search over, after a second search.
+        start_worker(kPublishMoves);
+        awaiting_first_phases_ = options_.restarts && local_ != nullptr;
       }
       if (awaiting_first_phases_ && portfolio_->published.load(std::memory_order_acquire)) {
         // The local search's first configuration: descend again, guided by
@@ -819,7 +845,10 @@ SolveResult Search::run() {
         if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         budget = unit * luby(++luby_index);
         if (!joined_ && wants_helpers) {
-          if (join_helpers(result)) return finish(SolveStatus::Consistent);
+          const bool with_worker = !root_.sorts.empty() && take_core();
+          if ((with_worker || options_.local_search) && join_helpers(result, with_worker)) {
+            return finish(SolveStatus::Consistent);
+          }
         } else if (portfolio_) {
           phases_from_worker();
         } else if (local_) {
@@ -845,6 +874,64 @@ SolveResult solve(const Network& input, const SolveOptions& options, ProofTracer
     throw std::logic_error("solve: the realised endpoints violate the input network");
   }
   return result;
+}
+
+void solve_many(std::size_t count, const std::function<void(std::size_t, Network&)>& make,
+                const SolveOptions& options,
+                const std::function<void(std::size_t, const Network&, const SolveResult&)>& done) {
+  struct Slot {
+    Network net;
+    SolveResult result;
+    std::exception_ptr failure;
+    bool ready = false;
+  };
+  std::vector<Slot> slots(count);
+  std::mutex mutex;
+  std::condition_variable decided;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> abandon{false};  // `done` threw: start no further network
+  // Each thread holds a core while it has a network; a thread that finds none
+  // left gives its core to the pool, for the searches still running.
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(std::min<std::size_t>(count, 64))));
+  CorePool pool(std::max(0, options.threads - threads));
+  SolveOptions each = options;
+  each.cores = &pool;
+  auto work = [&] {
+    for (std::size_t index = next++; index < count && !abandon.load(); index = next++) {
+      Slot& slot = slots[index];
+      try {
+        make(index, slot.net);
+        slot.result = solve(slot.net, each);
+      } catch (...) {
+        slot.failure = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(mutex);
+      slot.ready = true;
+      decided.notify_one();
+    }
+    pool.give_back();
+  };
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) workers.emplace_back(work);
+  std::exception_ptr failure;
+  for (std::size_t index = 0; index < count && !failure; ++index) {
+    Slot& slot = slots[index];
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      decided.wait(lock, [&] { return slot.ready; });
+    }
+    try {
+      if (slot.failure) std::rethrow_exception(slot.failure);
+      done(index, slot.net, slot.result);
+    } catch (...) {
+      failure = std::current_exception();
+      abandon.store(true);
+    }
+    slot = Slot{};  // its memory is not needed any more
+    slot.ready = true;
+  }
+  for (std::thread& worker : workers) worker.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace coba::temporal

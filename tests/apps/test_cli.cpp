@@ -97,6 +97,22 @@ TEST(Cli, SolveRunsASecondSearchUnlessTold) {
   EXPECT_EQ(negative.code, 2) << negative.output;
 }
 
+TEST(Cli, SolveDecidesNetworksSideBySideInFileOrder) {
+  // --threads 2 decides two networks at a time; the lines still come in the
+  // order of the file (and of the files), the same as with one thread.
+  const std::string a = (scratch() / "side-a.gqr").string(), b = (scratch() / "side-b.gqr").string();
+  ASSERT_EQ(run("temporal gen --model nebel -n 50 -d 9.5 -l 6.5 -c 9 -s 11 -o " + a).code, 0);
+  ASSERT_EQ(run("temporal gen --model planted -n 60 -d 9.5 -l 6.5 -c 4 -s 5 -o " + b).code, 0);
+  const CommandRun two = run("temporal solve --threads 2 " + a + " " + b);
+  const CommandRun one = run("temporal solve --threads 1 " + a + " " + b);
+  ASSERT_EQ(two.code, 0) << two.output;
+  ASSERT_EQ(one.code, 0) << one.output;
+  EXPECT_EQ(two.output, one.output);
+  EXPECT_EQ(std::count(two.output.begin(), two.output.end(), '\n'), 13);
+  EXPECT_NE(two.output.find("#nebel-n50-d9.5-l6.5-s11: "), std::string::npos) << two.output;
+  EXPECT_LT(two.output.find("s19: "), two.output.find("#planted-n60-d9.5-l6.5-s5: ")) << two.output;
+}
+
 TEST(Cli, SolveLearnsNogoodsUnlessTold) {
   // A(40, 9.5, 6.5) restarting after every backtrack: the search learns
   // nogoods; --no-nogoods gives the same answers without.

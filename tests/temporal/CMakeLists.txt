@@ -8,4 +8,4 @@ coba_test(test_temporal_dtp SOURCES test_dtp.cpp DEPS coba::temporal)
 coba_test(test_temporal_nogoods SOURCES test_nogoods.cpp DEPS coba::temporal coba::proofs)
 # The nogood store is internal to the library: its header sits beside its source.
 target_include_directories(test_temporal_nogoods PRIVATE ${PROJECT_SOURCE_DIR}/temporal/src)
-coba_test(test_temporal_second_search SOURCES test_second_search.cpp DEPS coba::temporal coba::proofs)
+coba_test(test_temporal_portfolio SOURCES test_portfolio.cpp DEPS coba::temporal coba::proofs)

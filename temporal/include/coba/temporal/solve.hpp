@@ -10,7 +10,10 @@
 // search goes on, so the answer never rests on the theorem alone.
 #pragma once
 
+#include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,27 @@ namespace coba::temporal {
 enum class SolveStatus { Consistent, Inconsistent, Unknown };
 
 [[nodiscard]] const char* to_string(SolveStatus status);
+
+/// Cores that searches running at the same time share (solve_many): a
+/// search starts its worker thread only with a core taken from here, and
+/// gives it back when it ends. Thread-safe.
+class CorePool {
+ public:
+  explicit CorePool(int free_cores) : free_(free_cores) {}
+  /// Takes a core if one is free.
+  bool try_take() {
+    int free = free_.load(std::memory_order_relaxed);
+    while (free > 0) {
+      if (free_.compare_exchange_weak(free, free - 1, std::memory_order_acq_rel)) return true;
+    }
+    return false;
+  }
+  void give_back() { free_.fetch_add(1, std::memory_order_acq_rel); }
+  [[nodiscard]] bool any_free() const { return free_.load(std::memory_order_relaxed) > 0; }
+
+ private:
+  std::atomic<int> free_;
+};
 
 struct SolveOptions {
   std::uint64_t node_limit = 0;  ///< 0: none. Nodes are split decisions.
@@ -65,6 +89,11 @@ struct SolveOptions {
   /// of the faster of the two is 5.2 s, against 9.2 and 10.8 s for each);
   /// after the budget, the local search's phases are worth more (A(500)).
   double second_search_s = 0.1;
+  /// With threads >= 2: where the worker's core comes from. Null: the worker
+  /// always starts. Else only with a core taken from the pool — at the join
+  /// if one is free (if not, the local search takes turns in this thread),
+  /// or at any later node once one comes free.
+  CorePool* cores = nullptr;
   /// Triangles revised during search: Chordal (partial path consistency on a
   /// chordal completion; cheap nodes) or Complete (classic PC; stronger
   /// pruning, dearer nodes).
@@ -102,6 +131,18 @@ struct SolveResult {
 
 [[nodiscard]] SolveResult solve(const Network& input, const SolveOptions& options = {},
                                 ProofTracer* tracer = nullptr);
+
+/// Decides `count` networks, options.threads at a time: each runs on one
+/// core, and a search whose worker finds a core left idle (no network is
+/// left to start) takes it. `make(index, out)` fills network `index` (called
+/// on a worker thread, one index at a time per thread); `done(index, net,
+/// result)` is called on the calling thread for each network in index order,
+/// as soon as it and every one before it are decided. An exception from
+/// `make` or `solve` is rethrown here, in its network's turn. No tracer: a
+/// proof follows one search at a time (use solve() in a loop).
+void solve_many(std::size_t count, const std::function<void(std::size_t, Network&)>& make,
+                const SolveOptions& options,
+                const std::function<void(std::size_t, const Network&, const SolveResult&)>& done);
 
 /// The scenario realised by endpoints: every pair's basic relation.
 [[nodiscard]] Network scenario_of(const Network& input, const std::vector<Endpoints>& endpoints);
