@@ -246,20 +246,24 @@ void Algebra::derive_subclasses() const {
       weight[r] = weight[r & (r - 1U)] + basic_weight[static_cast<std::size_t>(low)];
     }
 
+    // Projections: the union of the basic relations' (each relation from the
+    // one without its lowest basic, as the weights).
+    std::array<std::uint16_t, 13> basic_projection{};
+    for (int b = 0; b < n; ++b) {
+      const auto& v = reps[static_cast<std::size_t>(b)];
+      const std::array<std::array<int, 2>, 4> cross{{{0, 2}, {0, 3}, {1, 2}, {1, 3}}};
+      unsigned bits = 0;
+      for (unsigned q = 0; q < 4; ++q) {
+        const auto a = v[static_cast<std::size_t>(cross[q][0])], c = v[static_cast<std::size_t>(cross[q][1])];
+        bits |= 1U << (3U * q + static_cast<unsigned>((a > c) - (a < c) + 1));
+      }
+      basic_projection[static_cast<std::size_t>(b)] = static_cast<std::uint16_t>(bits);
+    }
     auto& projection = projection_[static_cast<std::size_t>(p)];
     projection.assign(static_cast<std::size_t>(all + 1U), 0);
-    for (unsigned r = 0; r <= all; ++r) {
-      unsigned bits = 0;
-      for (int b = 0; b < n; ++b) {
-        if (((r >> b) & 1U) == 0) continue;
-        const auto& v = reps[static_cast<std::size_t>(b)];
-        const std::array<std::array<int, 2>, 4> cross{{{0, 2}, {0, 3}, {1, 2}, {1, 3}}};
-        for (unsigned q = 0; q < 4; ++q) {
-          const auto a = v[static_cast<std::size_t>(cross[q][0])], c = v[static_cast<std::size_t>(cross[q][1])];
-          bits |= 1U << (3U * q + static_cast<unsigned>((a > c) - (a < c) + 1));
-        }
-      }
-      projection[r] = static_cast<std::uint16_t>(bits);
+    for (unsigned r = 1; r <= all; ++r) {
+      projection[r] = static_cast<std::uint16_t>(projection[r & (r - 1U)] |
+                                                 basic_projection[static_cast<std::size_t>(std::countr_zero(r))]);
     }
 
   }
