@@ -252,9 +252,19 @@ class Search {
   bool take_core() {
     if (options_.cores == nullptr) return true;
     holds_core_ = options_.cores->try_take();
+    if (holds_core_ && asking_) {
+      options_.cores->withdraw();
+      asking_ = false;
+    }
     return holds_core_;
   }
   bool holds_core_ = false;
+  bool asking_ = false;  // asked the pool for a core, not yet taken one
+  // A search that has run this long asks for the core of the next network
+  // to end (large networks gain more from the worker than from a second
+  // network beside them: n = 1000 at the phase transition, two at a time,
+  // left 2 of 5 unknown at 30 s).
+  static constexpr double kAskForCoreAfter = 0.2;  // seconds
   bool joined_ = false;
   // The root closure, kept when a worker will take it (threads >= 2), so
   // that joining it costs the tree search no restart. Else empty.
@@ -435,6 +445,10 @@ void Search::stop_worker() {
   if (holds_core_) {
     options_.cores->give_back();
     holds_core_ = false;
+  }
+  if (asking_) {
+    options_.cores->withdraw();
+    asking_ = false;
   }
 }
 
@@ -802,6 +816,11 @@ SolveResult Search::run() {
           break;
         }
       }
+      if (!asking_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
+          seconds_since_start() >= kAskForCoreAfter) {
+        options_.cores->ask();
+        asking_ = true;
+      }
       if (joined_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
           options_.cores->any_free() && take_core()) {
         // A core came free (no other network is left to start): the worker
@@ -898,6 +917,11 @@ void solve_many(std::size_t count, const std::function<void(std::size_t, Network
   each.cores = &pool;
   auto work = [&] {
     for (std::size_t index = next++; index < count && !abandon.load(); index = next++) {
+      if (pool.anyone_asking()) {
+        // Lend this core to the long search that asked, until it gives it back.
+        pool.give_back();
+        while (!pool.try_take()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
       Slot& slot = slots[index];
       try {
         make(index, slot.net);

@@ -126,6 +126,11 @@ TEST(CorePool, GivesOutOnlyWhatIsFree) {
   EXPECT_TRUE(pool.try_take());
   CorePool none(0);
   EXPECT_FALSE(none.try_take());
+  EXPECT_FALSE(none.anyone_asking());
+  none.ask();
+  EXPECT_TRUE(none.anyone_asking());
+  none.withdraw();
+  EXPECT_FALSE(none.anyone_asking());
 }
 
 TEST(SecondSearch, NeedsACoreFromItsPool) {
@@ -204,6 +209,30 @@ TEST(SolveMany, TheLastNetworkTakesTheIdleCore) {
         });
   }
   EXPECT_GT(by_second, 0);
+}
+
+TEST(SolveMany, LendsACoreToALongSearch) {
+  // A(100, 9.5, 6.5) networks, some of which run past the 0.2 s after which
+  // a search asks for a core: the thread that ends a network next lends it
+  // its core before starting another. Answers and order are unchanged, and
+  // every core is back in the pool at the end (no thread waits forever).
+  std::vector<Network> nets;
+  for (std::uint64_t seed = 100501; seed <= 100504; ++seed) nets.push_back(random_network({100, 9.5, 6.5, seed}, "long"));
+  SolveOptions options;
+  options.threads = 2;
+  std::size_t delivered = 0;
+  solve_many(
+      nets.size(), [&](std::size_t index, Network& out) { out = nets[index]; }, options,
+      [&](std::size_t index, const Network& net, const SolveResult& result) {
+        ASSERT_EQ(index, delivered++);
+        SolveOptions one;
+        one.local_search = false;
+        ASSERT_EQ(result.status, solve(net, one).status) << net.name;
+        if (result.status == SolveStatus::Consistent) {
+          ASSERT_TRUE(satisfies(net, result.endpoints)) << net.name;
+        }
+      });
+  EXPECT_EQ(delivered, nets.size());
 }
 
 TEST(SolveMany, RethrowsInTheFailingNetworksTurn) {

@@ -30,7 +30,9 @@ enum class SolveStatus { Consistent, Inconsistent, Unknown };
 
 /// Cores that searches running at the same time share (solve_many): a
 /// search starts its worker thread only with a core taken from here, and
-/// gives it back when it ends. Thread-safe.
+/// gives it back when it ends. A search that has run long asks for one
+/// (ask()); solve_many then lends it the core of the next thread that
+/// finishes a network, rather than start another. Thread-safe.
 class CorePool {
  public:
   explicit CorePool(int free_cores) : free_(free_cores) {}
@@ -44,9 +46,14 @@ class CorePool {
   }
   void give_back() { free_.fetch_add(1, std::memory_order_acq_rel); }
   [[nodiscard]] bool any_free() const { return free_.load(std::memory_order_relaxed) > 0; }
+  /// A search waits for a core (once, until it takes one or ends: withdraw()).
+  void ask() { asking_.fetch_add(1, std::memory_order_acq_rel); }
+  void withdraw() { asking_.fetch_sub(1, std::memory_order_acq_rel); }
+  [[nodiscard]] bool anyone_asking() const { return asking_.load(std::memory_order_acquire) > 0; }
 
  private:
   std::atomic<int> free_;
+  std::atomic<int> asking_{0};
 };
 
 struct SolveOptions {
