@@ -253,7 +253,7 @@ class Search {
     if (options_.cores == nullptr) return true;
     holds_core_ = options_.cores->try_take();
     if (holds_core_ && asking_) {
-      options_.cores->withdraw();
+      options_.cores->withdraw(options_.pool_rank);
       asking_ = false;
     }
     return holds_core_;
@@ -338,8 +338,22 @@ class Search {
   static constexpr double kLocalShare = 0.5;
   static constexpr double kLocalSearchDelay = 0.02;  // seconds
   static constexpr double kSecondSearchDelay = 0.005;  // seconds
+  // The time this search has run: paused time does not count (limits,
+  // shares and stats are about the search, not the batch around it).
   [[nodiscard]] double seconds_since_start() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() - paused_seconds_;
+  }
+  double paused_seconds_ = 0.0;
+  // Two long searches asked for a core and one of lower rank is among them:
+  // this thread's core goes to the pool (for that one's worker) until none
+  // of lower rank asks any more and a core is free again.
+  void pause_for_higher_rank() {
+    const auto begin = std::chrono::steady_clock::now();
+    options_.cores->give_back();
+    while (options_.cores->outranked(options_.pool_rank) || !options_.cores->try_take()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    paused_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   }
   SolveOptions options_;
   ProofTracer* tracer_;
@@ -388,6 +402,7 @@ SolveOptions Search::second_search_options() const {
   SolveOptions second = options_;
   second.threads = 1;
   second.local_search = false;
+  second.cores = nullptr;  // it runs on the worker's core
   second.restart_unit = std::max<std::uint64_t>(options_.restart_unit / 2, 1);
   const double left = options_.time_limit_s > 0.0 ? options_.time_limit_s - seconds_since_start() : 0.0;
   second.time_limit_s = left > 0.0 ? std::min(left, options_.second_search_s) : options_.second_search_s;
@@ -447,7 +462,7 @@ void Search::stop_worker() {
     holds_core_ = false;
   }
   if (asking_) {
-    options_.cores->withdraw();
+    options_.cores->withdraw(options_.pool_rank);
     asking_ = false;
   }
 }
@@ -818,9 +833,10 @@ SolveResult Search::run() {
       }
       if (!asking_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
           seconds_since_start() >= kAskForCoreAfter) {
-        options_.cores->ask();
+        options_.cores->ask(options_.pool_rank);
         asking_ = true;
       }
+      if (asking_ && options_.cores->outranked(options_.pool_rank)) pause_for_higher_rank();
       if (joined_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
           options_.cores->any_free() && take_core()) {
         // A core came free (no other network is left to start): the worker
@@ -925,7 +941,9 @@ void solve_many(std::size_t count, const std::function<void(std::size_t, Network
       Slot& slot = slots[index];
       try {
         make(index, slot.net);
-        slot.result = solve(slot.net, each);
+        SolveOptions mine = each;
+        mine.pool_rank = index;
+        slot.result = solve(slot.net, mine);
       } catch (...) {
         slot.failure = std::current_exception();
       }

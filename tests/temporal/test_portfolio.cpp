@@ -127,9 +127,15 @@ TEST(CorePool, GivesOutOnlyWhatIsFree) {
   CorePool none(0);
   EXPECT_FALSE(none.try_take());
   EXPECT_FALSE(none.anyone_asking());
-  none.ask();
+  none.ask(3);
   EXPECT_TRUE(none.anyone_asking());
-  none.withdraw();
+  EXPECT_FALSE(none.outranked(3));
+  none.ask(1);
+  EXPECT_TRUE(none.outranked(3));
+  EXPECT_FALSE(none.outranked(1));
+  none.withdraw(1);
+  EXPECT_FALSE(none.outranked(3));
+  none.withdraw(3);
   EXPECT_FALSE(none.anyone_asking());
 }
 
@@ -214,8 +220,9 @@ TEST(SolveMany, TheLastNetworkTakesTheIdleCore) {
 TEST(SolveMany, LendsACoreToALongSearch) {
   // A(100, 9.5, 6.5) networks, some of which run past the 0.2 s after which
   // a search asks for a core: the thread that ends a network next lends it
-  // its core before starting another. Answers and order are unchanged, and
-  // every core is back in the pool at the end (no thread waits forever).
+  // its core before starting another, and of two long ones the later pauses
+  // for the earlier. Answers and order are unchanged, and no thread waits
+  // forever.
   std::vector<Network> nets;
   for (std::uint64_t seed = 100501; seed <= 100504; ++seed) nets.push_back(random_network({100, 9.5, 6.5, seed}, "long"));
   SolveOptions options;

@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,7 +34,9 @@ enum class SolveStatus { Consistent, Inconsistent, Unknown };
 /// search starts its worker thread only with a core taken from here, and
 /// gives it back when it ends. A search that has run long asks for one
 /// (ask()); solve_many then lends it the core of the next thread that
-/// finishes a network, rather than start another. Thread-safe.
+/// finishes a network, rather than start another; and of two long searches
+/// asking, the one of higher rank pauses (its clock stopped) and lends its
+/// thread's core to the other until that one ends. Thread-safe.
 class CorePool {
  public:
   explicit CorePool(int free_cores) : free_(free_cores) {}
@@ -46,14 +50,31 @@ class CorePool {
   }
   void give_back() { free_.fetch_add(1, std::memory_order_acq_rel); }
   [[nodiscard]] bool any_free() const { return free_.load(std::memory_order_relaxed) > 0; }
-  /// A search waits for a core (once, until it takes one or ends: withdraw()).
-  void ask() { asking_.fetch_add(1, std::memory_order_acq_rel); }
-  void withdraw() { asking_.fetch_sub(1, std::memory_order_acq_rel); }
+  /// A search of rank `rank` waits for a core (once, until it takes one or
+  /// ends: withdraw(rank)).
+  void ask(std::size_t rank) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ranks_.insert(rank);
+    asking_.fetch_add(1, std::memory_order_acq_rel);
+  }
+  void withdraw(std::size_t rank) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ranks_.erase(ranks_.find(rank));
+    asking_.fetch_sub(1, std::memory_order_acq_rel);
+  }
   [[nodiscard]] bool anyone_asking() const { return asking_.load(std::memory_order_acquire) > 0; }
+  /// True when a search of lower rank than `rank` is asking too.
+  [[nodiscard]] bool outranked(std::size_t rank) const {
+    if (asking_.load(std::memory_order_acquire) < 2) return false;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return !ranks_.empty() && *ranks_.begin() < rank;
+  }
 
  private:
   std::atomic<int> free_;
   std::atomic<int> asking_{0};
+  mutable std::mutex mutex_;  // guards ranks_
+  std::multiset<std::size_t> ranks_;
 };
 
 struct SolveOptions {
@@ -101,6 +122,8 @@ struct SolveOptions {
   /// if one is free (if not, the local search takes turns in this thread),
   /// or at any later node once one comes free.
   CorePool* cores = nullptr;
+  /// This search's rank in `cores` (solve_many: its network's index).
+  std::size_t pool_rank = 0;
   /// Triangles revised during search: Chordal (partial path consistency on a
   /// chordal completion; cheap nodes) or Complete (classic PC; stronger
   /// pruning, dearer nodes).
