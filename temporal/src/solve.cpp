@@ -269,6 +269,11 @@ class Search {
   // The root closure, kept when a worker will take it (threads >= 2), so
   // that joining it costs the tree search no restart. Else empty.
   Network root_;
+  [[nodiscard]] bool may_start_worker() const { return !root_.sorts.empty(); }
+  // At a node, with a pool: after kAskForCoreAfter ask it for a core, pause
+  // for a search of lower rank that asks too, and start the worker once a
+  // core is free.
+  void share_cores();
   bool pick_ord_horn_split(Frame& frame);
   // Phases (edge i < j, row-major): the part of the label a solution is
   // believed to use — first the basic relation of the local search's last
@@ -411,7 +416,7 @@ SolveOptions Search::second_search_options() const {
 
 void Search::start_worker(std::uint64_t first_moves) {
   portfolio_ = std::make_unique<Portfolio>();
-  const bool second = wants_second_search() && !root_.sorts.empty();
+  const bool second = wants_second_search() && may_start_worker();
   if (second) portfolio_->scope = pc_.scope_rows();
   const SolveOptions second_options = second_search_options();
   worker_ = std::thread([this, p = portfolio_.get(), first_moves, second, second_options] {
@@ -515,6 +520,20 @@ bool Search::join_helpers(SolveResult& result, bool with_worker) {
   if (try_local_search(first_moves, 0.0, result)) return true;
   phases_from_local_search();
   return false;
+}
+
+void Search::share_cores() {
+  if (!asking_ && seconds_since_start() >= kAskForCoreAfter) {
+    options_.cores->ask(options_.pool_rank);
+    asking_ = true;
+  }
+  if (asking_ && options_.cores->outranked(options_.pool_rank)) pause_for_higher_rank();
+  if (joined_ && options_.cores->any_free() && take_core()) {
+    // A core came free (no other network is left to start): the worker
+    // takes the local search over, after a second search.
+    start_worker(kPublishMoves);
+    awaiting_first_phases_ = options_.restarts && local_ != nullptr;
+  }
 }
 
 void Search::phases_from_worker() {
@@ -821,7 +840,7 @@ SolveResult Search::run() {
       }
       if (limit_reached(result)) return finish(SolveStatus::Unknown);
       if (!joined_ && wants_helpers && options_.restarts && seconds_since_start() >= join_delay) {
-        if (!root_.sorts.empty() && take_core()) {
+        if (may_start_worker() && take_core()) {
           join_helpers(result, true);  // the worker starts from root_; this search goes on
         } else if (options_.local_search && seconds_since_start() >= kLocalSearchDelay) {
           // In this thread the local search works on the root closure: back to
@@ -831,19 +850,7 @@ SolveResult Search::run() {
           break;
         }
       }
-      if (!asking_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
-          seconds_since_start() >= kAskForCoreAfter) {
-        options_.cores->ask(options_.pool_rank);
-        asking_ = true;
-      }
-      if (asking_ && options_.cores->outranked(options_.pool_rank)) pause_for_higher_rank();
-      if (joined_ && !portfolio_ && !root_.sorts.empty() && options_.cores != nullptr &&
-          options_.cores->any_free() && take_core()) {
-        // A core came free (no other network is left to start): the worker
-        // takes the local search over, after a second search.
-        start_worker(kPublishMoves);
-        awaiting_first_phases_ = options_.restarts && local_ != nullptr;
-      }
+      if (options_.cores != nullptr && !portfolio_ && may_start_worker()) share_cores();
       if (awaiting_first_phases_ && portfolio_->published.load(std::memory_order_acquire)) {
         // The local search's first configuration: descend again, guided by
         // it (the Luby budget is not advanced: this restart is not a failure's).
@@ -880,7 +887,7 @@ SolveResult Search::run() {
         if (!restart_to_root()) return finish(SolveStatus::Inconsistent);
         budget = unit * luby(++luby_index);
         if (!joined_ && wants_helpers) {
-          const bool with_worker = !root_.sorts.empty() && take_core();
+          const bool with_worker = may_start_worker() && take_core();
           if ((with_worker || options_.local_search) && join_helpers(result, with_worker)) {
             return finish(SolveStatus::Consistent);
           }
@@ -970,7 +977,6 @@ void solve_many(std::size_t count, const std::function<void(std::size_t, Network
       abandon.store(true);
     }
     slot = Slot{};  // its memory is not needed any more
-    slot.ready = true;
   }
   for (std::thread& worker : workers) worker.join();
   if (failure) std::rethrow_exception(failure);

@@ -4,7 +4,6 @@
 // which decides networks side by side. No answer may depend on either.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <sstream>
 #include <stdexcept>
 
@@ -259,20 +258,17 @@ TEST(SolveMany, RethrowsInTheFailingNetworksTurn) {
                      options, [&](std::size_t index, const Network&, const SolveResult&) { delivered.push_back(index); }),
                  std::runtime_error);
     EXPECT_EQ(delivered, (std::vector<std::size_t>{0, 1, 2, 3, 4})) << "threads " << threads;
-    // An exception from `done` stops the batch too.
-    std::atomic<int> made{0};
+    // An exception from `done` stops the batch too: nothing is delivered
+    // after it.
+    std::vector<std::size_t> handed;
     EXPECT_THROW(solve_many(
-                     nets.size(),
-                     [&](std::size_t index, Network& out) {
-                       ++made;
-                       out = nets[index];
-                     },
-                     options,
+                     nets.size(), [&](std::size_t index, Network& out) { out = nets[index]; }, options,
                      [&](std::size_t index, const Network&, const SolveResult&) {
+                       handed.push_back(index);
                        if (index == 1) throw std::logic_error("printing failed");
                      }),
                  std::logic_error);
-    EXPECT_LE(made.load(), static_cast<int>(nets.size()));
+    EXPECT_EQ(handed, (std::vector<std::size_t>{0, 1})) << "threads " << threads;
   }
 }
 
