@@ -102,31 +102,7 @@ void PathConsistency::widen_to_complete() {
   scope_.clear();
 }
 
-void PathConsistency::mark_constrained(int i, int j, bool constrained) {
-  const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
-  const std::uint64_t bit_j = std::uint64_t{1} << (uj % 64), bit_i = std::uint64_t{1} << (ui % 64);
-  if (constrained) {
-    constrained_[ui * words_ + uj / 64] |= bit_j;
-    constrained_[uj * words_ + ui / 64] |= bit_i;
-  } else {
-    constrained_[ui * words_ + uj / 64] &= ~bit_j;
-    constrained_[uj * words_ + ui / 64] &= ~bit_i;
-  }
-}
-
-void PathConsistency::push(int i, int j) {
-  if (i > j) std::swap(i, j);
-  const auto key = static_cast<std::uint32_t>(i * n_ + j);
-  // A queued edge whose relation shrank is pushed again into its new bucket;
-  // the stale entry is skipped when popped (queued_ is cleared by then).
-  const int size = net_.at(i, j).size();
-  if (!is_queued(key)) {
-    queued_[key / 64] |= std::uint64_t{1} << (key % 64);
-    ++queued_count_;
-  }
-  buckets_[static_cast<std::size_t>(size)].push_back(key);
-  if (size < lowest_bucket_) lowest_bucket_ = size;
-}
+void PathConsistency::push(int i, int j) { push_sized(i, j, net_.at(i, j).size()); }
 
 bool PathConsistency::pop(int& i, int& j) {
   while (queued_count_ > 0) {
@@ -171,17 +147,17 @@ void PathConsistency::set(int i, int j, Relation rel) {
 
 void PathConsistency::undo(std::size_t mark) {
   const auto n = static_cast<std::size_t>(n_);
+  Relation* const rel = net_.relations.data();
   while (trail_.size() > mark) {
     const TrailEntry e = trail_.back();
     trail_.pop_back();
     const auto i = static_cast<int>(e.i), j = static_cast<int>(e.j);
-    const Relation universal = Relation::universal(net_.pair(i, j));
-    if ((net_.relations[std::size_t{e.i} * n + e.j] == universal) != (e.old == universal)) {
-      mark_constrained(i, j, e.old != universal);
-    }
-    net_.relations[std::size_t{e.i} * n + e.j] = e.old;
-    net_.relations[std::size_t{e.j} * n + e.i] =
-        alg_.converse(e.old, net_.pair(static_cast<int>(e.i), static_cast<int>(e.j)));
+    const SortPair pair = all_intervals_ ? kIntervalInterval : net_.pair(i, j);
+    const Relation universal = all_intervals_ ? allen::kUniversal : Relation::universal(pair);
+    Relation& now = rel[std::size_t{e.i} * n + e.j];
+    if ((now == universal) != (e.old == universal)) mark_constrained(i, j, e.old != universal);
+    now = e.old;
+    rel[std::size_t{e.j} * n + e.i] = alg_.converse(e.old, pair);
   }
 }
 
@@ -189,50 +165,65 @@ template <bool kAllIntervals>
 PcOutcome PathConsistency::propagate() {
   const auto n = static_cast<std::size_t>(n_);
   Relation* const rel = net_.relations.data();
+  // All intervals: R_ij ∘ · and R_ji ∘ · are composed with every triangle's
+  // relations, so their rows are built once per edge (two look-ups each
+  // instead of four; A(100, 9.5, 6.5) visits about 40 triangles an edge).
+  AllenLeft left_ij, left_ji;
   int i = 0, j = 0;
   while (pop(i, j)) {
     ++stats_.edges_processed;
-    const Relation rij = rel[static_cast<std::size_t>(i) * n + static_cast<std::size_t>(j)];
-    const Relation rji = rel[static_cast<std::size_t>(j) * n + static_cast<std::size_t>(i)];
-    Relation* const row_i = rel + static_cast<std::size_t>(i) * n;
-    Relation* const row_j = rel + static_cast<std::size_t>(j) * n;
-    const Sort si = net_.sorts[static_cast<std::size_t>(i)];
-    const Sort sj = net_.sorts[static_cast<std::size_t>(j)];
-    const std::uint64_t* const bits_i = constrained_.data() + static_cast<std::size_t>(i) * words_;
-    const std::uint64_t* const bits_j = constrained_.data() + static_cast<std::size_t>(j) * words_;
-    const std::uint64_t* const scope_i = complete_ ? nullptr : scope_.data() + static_cast<std::size_t>(i) * words_;
-    const std::uint64_t* const scope_j = complete_ ? nullptr : scope_.data() + static_cast<std::size_t>(j) * words_;
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    const Relation rij = rel[ui * n + uj];
+    const Relation rji = rel[uj * n + ui];
+    if constexpr (kAllIntervals) {
+      alg_.allen_left(rij, left_ij);
+      alg_.allen_left(rji, left_ji);
+    }
+    Relation* const row_i = rel + ui * n;
+    Relation* const row_j = rel + uj * n;
+    const Sort si = net_.sorts[ui];
+    const Sort sj = net_.sorts[uj];
+    const std::uint64_t* const bits_i = constrained_.data() + ui * words_;
+    const std::uint64_t* const bits_j = constrained_.data() + uj * words_;
+    const std::uint64_t* const scope_i = complete_ ? nullptr : scope_.data() + ui * words_;
+    const std::uint64_t* const scope_j = complete_ ? nullptr : scope_.data() + uj * words_;
     for (std::size_t w = 0; w < words_; ++w) {
       // Only k with R_ik or R_jk constrained (and, in a chordal scope, both
-      // edges in it); a bit set while this word is processed belongs to the k
-      // being processed, so reading the word once is enough.
+      // edges in it), other than i and j; a bit set while this word is
+      // processed belongs to the k being processed, so reading the word once
+      // is enough.
       std::uint64_t candidates = bits_i[w] | bits_j[w];
       if (!complete_) candidates &= scope_i[w] & scope_j[w];
+      if (w == ui / 64) candidates &= ~(std::uint64_t{1} << (ui % 64));
+      if (w == uj / 64) candidates &= ~(std::uint64_t{1} << (uj % 64));
       for (std::uint64_t word = candidates; word != 0; word &= word - 1) {
         const int k = static_cast<int>(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
-        if (k == i || k == j) continue;
         const Sort sk = kAllIntervals ? Sort::Interval : net_.sorts[static_cast<std::size_t>(k)];
         // R_ak ← R_ak ∩ (R_ab ∘ R_bk): true when it emptied R_ak.
-        auto narrow = [&](int a, int b, Relation r_ab, Relation r_bk, Relation& r_ak, Sort sa, Sort sb) {
-          // For intervals a constant: basic_count()'s table is not built per triangle.
-          if (kAllIntervals ? r_bk == allen::kUniversal : r_bk == Relation::universal({sb, sk})) return false;
-          const Relation via = kAllIntervals ? alg_.compose_allen(r_ab, r_bk) : alg_.compose(r_ab, r_bk, {sa, sb, sk});
+        auto narrow = [&](int a, int b, Relation r_ab, const AllenLeft& left_ab, Relation r_bk, Relation& r_ak,
+                          Sort sa, Sort sb) {
+          // Intervals: no test, as r ∘ U = U narrows nothing and a branch
+          // on it is mispredicted more often than the look-ups cost.
+          if (!kAllIntervals && r_bk == Relation::universal({sb, sk})) return false;
+          const Relation via = kAllIntervals ? left_ab.compose(r_bk) : alg_.compose(r_ab, r_bk, {sa, sb, sk});
           const Relation narrowed = r_ak & via;
           if (narrowed == r_ak) return false;
-          set(a, k, narrowed);
+          if constexpr (kAllIntervals) set_interval(a, k, r_ak, narrowed);
+          else set(a, k, narrowed);
           if (tracer_ != nullptr) tracer_->revise(a, k, b, narrowed);
           r_ak = narrowed;
           if (narrowed.empty()) return true;
-          push(a, k);
+          if constexpr (kAllIntervals) push_sized(a, k, narrowed.size());
+          else push(a, k);
           return false;
         };
         Relation rik = row_i[k];
         Relation rjk = row_j[k];
-        if (narrow(i, j, rij, rjk, rik, si, sj)) {
+        if (narrow(i, j, rij, left_ij, rjk, rik, si, sj)) {
           clear_queue();
           return {false, i, k, j};
         }
-        if (narrow(j, i, rji, rik, rjk, sj, si)) {
+        if (narrow(j, i, rji, left_ji, rik, rjk, sj, si)) {
           clear_queue();
           return {false, j, k, i};
         }

@@ -90,6 +90,20 @@ TEST(Algebra, SplitTableCompositionMatchesNaiveOnAllSmallSets) {
   }
 }
 
+TEST(Algebra, AllenLeftRowsComposeAsTheFourTables) {
+  // Every left operand against 135 right operands (a stride of 61, from an
+  // offset that varies with it): each of the 128 + 64 row entries is read.
+  AllenLeft left;
+  for (unsigned a = 0; a < 8192; ++a) {
+    const Relation ra{static_cast<std::uint16_t>(a)};
+    algebra().allen_left(ra, left);
+    for (unsigned b = (a * 7919U) % 61U; b < 8192; b += 61) {
+      const Relation rb{static_cast<std::uint16_t>(b)};
+      ASSERT_EQ(left.compose(rb), algebra().compose_allen(ra, rb)) << a << " o " << b;
+    }
+  }
+}
+
 TEST(Algebra, ConverseMatchesSemantics) {
   for (const SortPair pair : {kIntervalInterval, kIntervalPoint, kPointInterval, kPointPoint}) {
     for (const auto x : grid(pair.x)) {

@@ -24,6 +24,17 @@ struct SortTriple {
   }
 };
 
+/// r ∘ · for one fixed Allen relation r: its four partial tables OR-ed into
+/// two, so each composition is two look-ups (path consistency composes one
+/// edge's relation with every relation of its triangles).
+struct AllenLeft {
+  std::array<std::uint16_t, 128> lo{};  // by the low 7 bits of the right operand
+  std::array<std::uint16_t, 64> hi{};   // by its high 6 bits
+  [[nodiscard]] Relation compose(Relation b) const {
+    return {static_cast<std::uint16_t>(lo[b.bits & 127U] | hi[static_cast<unsigned>(b.bits) >> 7])};
+  }
+};
+
 class Algebra {
  public:
   /// Derives every table; takes a few milliseconds.
@@ -44,6 +55,16 @@ class Algebra {
     const unsigned b_lo = b.bits & 127U, b_hi = static_cast<unsigned>(b.bits) >> 7;
     return {static_cast<std::uint16_t>(allen_ll_[(a_lo << 7) | b_lo] | allen_lh_[(a_lo << 6) | b_hi] |
                                        allen_hl_[(a_hi << 7) | b_lo] | allen_hh_[(a_hi << 6) | b_hi])};
+  }
+  /// The row r ∘ · of compose_allen, for composing r with many relations.
+  void allen_left(Relation r, AllenLeft& out) const {
+    const unsigned r_lo = r.bits & 127U, r_hi = static_cast<unsigned>(r.bits) >> 7;
+    const std::uint16_t* const ll = allen_ll_.data() + (r_lo << 7);
+    const std::uint16_t* const hl = allen_hl_.data() + (r_hi << 7);
+    const std::uint16_t* const lh = allen_lh_.data() + (r_lo << 6);
+    const std::uint16_t* const hh = allen_hh_.data() + (r_hi << 6);
+    for (std::size_t b = 0; b < 128; ++b) out.lo[b] = static_cast<std::uint16_t>(ll[b] | hl[b]);
+    for (std::size_t b = 0; b < 64; ++b) out.hi[b] = static_cast<std::uint16_t>(lh[b] | hh[b]);
   }
   /// Composition of two basic relations, from the derived basic table.
   [[nodiscard]] Relation compose_basic(int a, int b, SortTriple sorts) const {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "coba/temporal/algebra.hpp"
 #include "coba/temporal/network.hpp"
 #include "coba/temporal/tracer.hpp"
 
@@ -89,7 +90,42 @@ class PathConsistency {
   template <bool kAllIntervals>
   PcOutcome propagate();
   void set(int i, int j, Relation rel);
-  void mark_constrained(int i, int j, bool constrained);
+  // The hot path of propagate<true>, inlined: `old` (the relation now) is
+  // strictly narrowed to `rel`, both intervals, so only a universal `old`
+  // changes which pairs are constrained.
+  void set_interval(int i, int j, Relation old, Relation rel) {
+    const auto n = static_cast<std::size_t>(n_);
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    if (trail_enabled_) trail_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), old});
+    if (old == allen::kUniversal) mark_constrained(i, j, true);
+    net_.relations[ui * n + uj] = rel;
+    net_.relations[uj * n + ui] = alg_.converse(rel, kIntervalInterval);
+    ++stats_.revisions;
+  }
+  // push(i, j) for an edge whose relation has `size` basic relations. A
+  // queued edge whose relation shrank is pushed again into its new bucket;
+  // the stale entry is skipped when popped (queued_ is cleared by then).
+  void push_sized(int i, int j, int size) {
+    if (i > j) std::swap(i, j);
+    const auto key = static_cast<std::uint32_t>(i * n_ + j);
+    if (!is_queued(key)) {
+      queued_[key / 64] |= std::uint64_t{1} << (key % 64);
+      ++queued_count_;
+    }
+    buckets_[static_cast<std::size_t>(size)].push_back(key);
+    if (size < lowest_bucket_) lowest_bucket_ = size;
+  }
+  void mark_constrained(int i, int j, bool constrained) {
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    const std::uint64_t bit_j = std::uint64_t{1} << (uj % 64), bit_i = std::uint64_t{1} << (ui % 64);
+    if (constrained) {
+      constrained_[ui * words_ + uj / 64] |= bit_j;
+      constrained_[uj * words_ + ui / 64] |= bit_i;
+    } else {
+      constrained_[ui * words_ + uj / 64] &= ~bit_j;
+      constrained_[uj * words_ + ui / 64] &= ~bit_i;
+    }
+  }
   [[nodiscard]] Relation universal_of(int i, int j) const {
     return all_intervals_ ? allen::kUniversal : Relation::universal(net_.pair(i, j));
   }
