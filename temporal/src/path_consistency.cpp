@@ -153,7 +153,7 @@ void PathConsistency::undo(std::size_t mark) {
     trail_.pop_back();
     const auto i = static_cast<int>(e.i), j = static_cast<int>(e.j);
     const SortPair pair = all_intervals_ ? kIntervalInterval : net_.pair(i, j);
-    const Relation universal = all_intervals_ ? allen::kUniversal : Relation::universal(pair);
+    const Relation universal = universal_of(i, j);
     Relation& now = rel[std::size_t{e.i} * n + e.j];
     if ((now == universal) != (e.old == universal)) mark_constrained(i, j, e.old != universal);
     now = e.old;

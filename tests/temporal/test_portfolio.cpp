@@ -136,6 +136,8 @@ TEST(CorePool, GivesOutOnlyWhatIsFree) {
   EXPECT_FALSE(none.outranked(3));
   none.withdraw(3);
   EXPECT_FALSE(none.anyone_asking());
+  none.withdraw(3);  // not asking any more: nothing to end
+  EXPECT_FALSE(none.anyone_asking());
 }
 
 TEST(SecondSearch, NeedsACoreFromItsPool) {

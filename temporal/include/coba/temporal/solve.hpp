@@ -57,9 +57,12 @@ class CorePool {
     ranks_.insert(rank);
     asking_.fetch_add(1, std::memory_order_acq_rel);
   }
+  /// Ends ask(rank); a rank that is not asking is left alone.
   void withdraw(std::size_t rank) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    ranks_.erase(ranks_.find(rank));
+    const auto it = ranks_.find(rank);
+    if (it == ranks_.end()) return;
+    ranks_.erase(it);
     asking_.fetch_sub(1, std::memory_order_acq_rel);
   }
   [[nodiscard]] bool anyone_asking() const { return asking_.load(std::memory_order_acquire) > 0; }
