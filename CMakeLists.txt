@@ -36,6 +36,7 @@ if(COBA_SANITIZE)
 endif()
 
 # Modules, bottom up; a module links only modules listed before it.
+add_subdirectory(io)
 add_subdirectory(temporal)
 add_subdirectory(model)
 add_subdirectory(verify)

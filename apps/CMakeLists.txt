@@ -13,7 +13,7 @@ file(RELATIVE_PATH coba_libexec_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE
 
 # The light commands, compiled once for both executables.
 add_library(coba_light_commands OBJECT
-  coba/app.cpp coba/atomic_file.cpp coba/temporal_commands.cpp coba/proof_commands.cpp
+  coba/app.cpp coba/atomic_file.cpp coba/options.cpp coba/temporal_commands.cpp coba/proof_commands.cpp
   coba/check_commands.cpp coba/gen_commands.cpp coba/verify_commands.cpp)
 target_include_directories(coba_light_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(coba_light_commands PUBLIC coba::temporal coba::model coba::proofs coba::verify

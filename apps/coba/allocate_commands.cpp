@@ -1,12 +1,17 @@
 // coba allocate INSTANCE --method M: one auction round cleared by a heuristic
 // (CoBA or a baseline, docs/baselines.md) or by the exact branch-and-bound.
+#include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
 #include "coba/gap_study.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
@@ -28,6 +33,11 @@ int run_allocate(const AllocateCommandOptions& opt) {
   MethodSpec spec;
   if (!parse_method_spec(opt.method, spec)) {
     std::cerr << "coba allocate: --method: expected coba, greedy, traderbots, cobos or exact, got \"" << opt.method << "\"\n";
+    return kExitBadInput;
+  }
+  OpenedOutputs outputs = open_outputs({opt.instance}, {opt.output});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
     return kExitBadInput;
   }
   const model::LoadResult loaded = model::load_instance(opt.instance);
@@ -54,14 +64,16 @@ int run_allocate(const AllocateCommandOptions& opt) {
       return kExitInternal;
     }
   }
-  if (run.allocated && !opt.output.empty() &&
-      !write_output(opt.output, "allocation", [&](std::ostream& o) { model::write_allocation(o, run.allocation); })) {
+  if (run.allocated && outputs.files[0] != nullptr &&
+      !finish_output(*outputs.files[0], [&](std::ostream& o) { model::write_allocation(o, run.allocation); })) {
     return kExitBadInput;
   }
   const bool exact_limit = !spec.heuristic && !run.proven;
+  // The report goes where the allocation does not.
+  std::FILE* const report_to = opt.output == kStdoutName ? stderr : stdout;
   if (opt.json) {
     nlohmann::json j;
-    j["instance"] = opt.instance;
+    j["instance"] = io::source_name(opt.instance);
     j["method"] = spec.name;
     j["status"] = run.allocated ? "allocated" : (exact_limit ? "limit" : "failed");
     if (!spec.heuristic) j["proven"] = run.proven;
@@ -79,27 +91,28 @@ int run_allocate(const AllocateCommandOptions& opt) {
     for (const heuristic::StatItem& s : run.stats) stats[s.name] = s.value;
     if (!stats.contains("seconds")) stats["seconds"] = run.seconds;
     j["stats"] = stats;
-    std::cout << j.dump(2) << '\n';
+    fmt::print(report_to, "{}\n", j.dump(2));
   } else {
     if (run.allocated) {
-      fmt::print("{}: allocated by {}{}, cost {}\n", opt.instance, spec.name,
-                 spec.heuristic ? "" : (run.proven ? " (optimal)" : " (limit reached, not proven optimal)"), run.cost);
+      fmt::print(report_to, "{}: allocated by {}{}, cost {}\n", io::source_name(opt.instance), spec.name,
+                 spec.heuristic ? "" : (run.proven ? " (optimal)" : " (limit reached, not proven optimal)"),
+                 io::human_number(run.cost));
       for (const model::Award& a : run.allocation.awards) {
         const std::string who = a.winner == model::WinnerKind::Reserve    ? "reserve"
                                 : a.winner == model::WinnerKind::Indirect ? a.robot + " via " + a.executor
                                                                           : a.robot;
-        fmt::print("  {} -> {} at {} (cost {})\n", a.node, who, a.start, a.cost.value_or(0.0));
+        fmt::print(report_to, "  {} -> {} at {} (cost {})\n", a.node, who, io::human_number(a.start), io::human_number(a.cost.value_or(0.0)));
       }
     } else {
-      fmt::print("{}: {} found no allocation ({}): {}\n", opt.instance, spec.name, run.reason, run.explanation);
+      fmt::print(report_to, "{}: {} found no allocation ({}): {}\n", io::source_name(opt.instance), spec.name, run.reason, run.explanation);
     }
     if (opt.stats) {
       bool timed = false;
       for (const heuristic::StatItem& s : run.stats) {
-        fmt::print("{}: {}\n", s.name, s.value);
+        fmt::print(report_to, "{}: {}\n", s.name, s.value);
         timed |= s.name == "seconds";
       }
-      if (!timed) fmt::print("seconds: {:.6f}\n", run.seconds);
+      if (!timed) fmt::print(report_to, "seconds: {:.6f}\n", run.seconds);
     }
   }
   if (run.allocated) return kExitOk;
@@ -113,11 +126,11 @@ void add_allocate_commands(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "allocate", "Clear one auction with a heuristic (coba, greedy, traderbots, cobos) or exactly; exit 0 allocated, "
                   "1 no allocation found, 2 bad input, 3 exact search stopped by --time-limit without one");
-  cmd->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md)")->required();
+  cmd->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md; -: standard input)")->required();
   cmd->add_option("--method", opt->method, "coba, greedy, traderbots, cobos (docs/baselines.md) or exact (branch-and-bound)")
       ->capture_default_str();
-  cmd->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md)");
-  cmd->add_option("--time-limit", opt->time_limit, "Seconds for --method exact (0: none)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md; -: standard output)");
+  cmd->add_option("--time-limit", opt->time_limit, "Seconds for --method exact (0: none)")->check(at_least(0));
   cmd->add_flag("--json", opt->json, "Print the result as JSON");
   cmd->add_flag("--stats", opt->stats, "Print the method's counters, name: value");
   cmd->callback([opt, &exit_code] { exit_code = run_allocate(*opt); });

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
 #include "coba/version.hpp"
 
 namespace coba::apps {
@@ -14,10 +15,15 @@ std::unique_ptr<CLI::App> make_app(std::span<const AddCommands> commands, int& e
   app->set_version_flag("--version", std::string("coba ") + coba::kVersion);
   app->require_subcommand(1);
   for (const AddCommands add : commands) add(*app, exit_code);
+  require_finite_numbers(*app);
   return app;
 }
 
 int run_app(CLI::App& app, int argc, char** argv, const int& exit_code) {
+  if (const std::string unknown = unknown_names(app, argc, argv); !unknown.empty()) {
+    std::cerr << "coba: " << unknown << '\n';
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

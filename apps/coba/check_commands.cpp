@@ -6,6 +6,8 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/io/input.hpp"
+#include "coba/options.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/model/load.hpp"
 #include "coba/model/tree_network.hpp"
@@ -29,13 +31,19 @@ nlohmann::json choice_json(const std::vector<std::pair<std::string, std::string>
 }
 
 int run_check(const CheckOptions& opt) {
+  OpenedOutputs outputs = open_outputs({opt.instance}, {opt.expand, opt.proof});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
+  AtomicFile* const proof = outputs.files[1].get();
   const model::LoadResult loaded = model::load_instance(opt.instance);
   if (!loaded.error.message.empty()) {
     std::cerr << "coba: " << loaded.error.describe() << '\n';
     return kExitBadInput;
   }
   nlohmann::json report;
-  report["instance"] = opt.instance;
+  report["instance"] = io::source_name(opt.instance);
   if (!loaded.problems.empty()) {
     report["valid"] = false;
     report["problems"] = nlohmann::json::array();
@@ -43,25 +51,16 @@ int run_check(const CheckOptions& opt) {
     if (opt.json) {
       std::cout << report.dump(2) << '\n';
     } else {
-      fmt::print("{}: not a meaningful instance ({} problem{}):\n", opt.instance, loaded.problems.size(),
+      fmt::print("{}: not a meaningful instance ({} problem{}):\n", io::source_name(opt.instance), loaded.problems.size(),
                  loaded.problems.size() == 1 ? "" : "s");
       for (const model::Problem& p : loaded.problems) fmt::print("  {}\n", p.describe());
     }
     return kExitNegative;
   }
   const model::Instance& inst = loaded.instance;
-  if (!opt.expand.empty()) {
-    AtomicFile out(opt.expand);
-    std::string error;
-    if (!out.is_open()) {
-      std::cerr << "coba: " << opt.expand << ": cannot write the instance file\n";
-      return kExitBadInput;
-    }
-    model::write_instance(out.stream(), inst);
-    if (!out.commit(error)) {
-      std::cerr << "coba: " << error << '\n';
-      return kExitBadInput;
-    }
+  if (outputs.files[0] != nullptr &&
+      !finish_output(*outputs.files[0], [&](std::ostream& o) { model::write_instance(o, inst); })) {
+    return kExitBadInput;
   }
   const model::IndexedInstance ix = model::index_instance(inst);
   std::size_t or_nodes = 0, indirect = 0, dropped = 0;
@@ -71,18 +70,10 @@ int run_check(const CheckOptions& opt) {
     dropped += b.usable() ? 0 : 1;
   }
 
-  std::unique_ptr<AtomicFile> proof;
-  if (!opt.proof.empty()) {
-    proof = std::make_unique<AtomicFile>(opt.proof);
-    if (!proof->is_open()) {
-      std::cerr << "coba: " << opt.proof << ": cannot write the proof file\n";
-      return kExitBadInput;
-    }
-  }
   model::TreeCheckOptions tco;
   tco.choice_limit = opt.choice_limit;
-  const model::TreeCheck tree = model::check_tree(ix, tco, proof ? &proof->stream() : nullptr);
-  if (proof && tree.status == temporal::SolveStatus::Inconsistent) {
+  const model::TreeCheck tree = model::check_tree(ix, tco, proof != nullptr ? &proof->stream() : nullptr);
+  if (proof != nullptr && tree.status == temporal::SolveStatus::Inconsistent) {
     std::string error;
     if (!proof->commit(error)) {
       std::cerr << "coba: " << error << '\n';
@@ -109,7 +100,7 @@ int run_check(const CheckOptions& opt) {
   } else {
     fmt::print("{}: valid instance: {} robots, {} types, {} sub-networks, {} nodes ({} OR), {} bids ({} indirect, {} "
                "dropped before clearing){}, {} reserves\n",
-               opt.instance, inst.robots.size(), inst.types.size(), inst.subnetworks.size(), inst.tree.nodes.size(),
+               io::source_name(opt.instance), inst.robots.size(), inst.types.size(), inst.subnetworks.size(), inst.tree.nodes.size(),
                or_nodes, inst.bids.size(), indirect, dropped, loaded.bids_from_model ? " from the cost model" : "",
                inst.auction.reserves.size());
     switch (tree.status) {
@@ -127,7 +118,7 @@ int run_check(const CheckOptions& opt) {
         if (tree.stats.refuted > tree.refutations.size()) {
           fmt::print("  ... and {} more\n", tree.stats.refuted - tree.refutations.size());
         }
-        if (proof) fmt::print("proof written to {} (check it with: coba proof check {})\n", opt.proof, opt.proof);
+        if (proof != nullptr) fmt::print("proof written to {} (check it with: coba proof check {})\n", opt.proof, opt.proof);
         break;
       case temporal::SolveStatus::Unknown:
         fmt::print("task tree: unknown ({})\n", tree.reason);
@@ -160,7 +151,7 @@ void add_check_commands(CLI::App& app, int& exit_code) {
   check->add_flag("--json", opt->json, "Print the report as JSON");
   check->add_flag("--stats", opt->stats, "Print search statistics");
   check->add_option("--choice-limit", opt->choice_limit, "Partial OR choices explored before giving up")
-      ->check(CLI::PositiveNumber);
+      ->check(at_least(1));
   check->callback([opt, &exit_code] { exit_code = run_check(*opt); });
 }
 

@@ -77,17 +77,11 @@ MethodRun run_method(const model::IndexedInstance& ix, const MethodSpec& spec, c
 
 bool write_output(const std::string& path, const std::string& what, const std::function<void(std::ostream&)>& body) {
   AtomicFile out(path);
-  std::string error;
   if (!out.is_open()) {
     std::cerr << "coba: " << path << ": cannot write the " << what << '\n';
     return false;
   }
-  body(out.stream());
-  if (!out.commit(error)) {
-    std::cerr << "coba: " << error << '\n';
-    return false;
-  }
-  return true;
+  return finish_output(out, body);
 }
 
 double quantile(const std::vector<double>& sorted, double q) {

@@ -5,6 +5,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/json_io.hpp"
 
@@ -22,7 +23,8 @@ int run_gen(const GenCommandOptions& opt) {
     std::cerr << "coba gen: " << bad << '\n';
     return kExitBadInput;
   }
-  if (opt.count > 1 && opt.output.empty()) {
+  const bool to_stdout = opt.output.empty() || opt.output == kStdoutName;
+  if (opt.count > 1 && to_stdout) {
     std::cerr << "coba gen: --count > 1 needs -o PREFIX (files PREFIX-<seed>.json)\n";
     return kExitBadInput;
   }
@@ -30,7 +32,7 @@ int run_gen(const GenCommandOptions& opt) {
     model::GenerateOptions g = opt.generate;
     g.seed = opt.generate.seed + static_cast<std::uint64_t>(k);
     const model::Instance inst = model::generate_instance(g);
-    if (opt.output.empty()) {
+    if (to_stdout) {
       model::write_instance(std::cout, inst);
       continue;
     }
@@ -86,8 +88,8 @@ void add_gen_commands(CLI::App& app, int& exit_code) {
   model::GenerateOptions& g = opt->generate;
   CLI::App* gen = app.add_subcommand("gen", "Write random instances (planted, consistent task trees; cost-model bids)");
   add_generate_options(*gen, g);
-  gen->add_option("--count", opt->count, "Number of instances")->check(CLI::PositiveNumber)->capture_default_str();
-  gen->add_option("-o,--output", opt->output, "Output file; with --count > 1 a prefix (PREFIX-<seed>.json); default stdout");
+  gen->add_option("--count", opt->count, "Number of instances")->check(at_least(1))->capture_default_str();
+  gen->add_option("-o,--output", opt->output, "Output file; with --count > 1 a prefix (PREFIX-<seed>.json); default (or -): standard output");
   gen->callback([opt, &exit_code] { exit_code = run_gen(*opt); });
 }
 

@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "coba/commands.hpp"
+#include "coba/io/input.hpp"
 #include "coba/model/load.hpp"
 #include "coba/proofs/clearing_checker.hpp"
 #include "coba/proofs/qcn_checker.hpp"
@@ -24,8 +25,9 @@ struct ProofCheckOptions {
 };
 
 /// 0 valid, 1 invalid, 2 unreadable: the code of one QCN proof file.
-int check_qcn(const std::string& file) {
-  const proofs::CheckReport report = proofs::check_proof_file(file);
+int check_qcn(const std::string& file, const std::string& text) {
+  std::istringstream in(text);
+  const proofs::CheckReport report = proofs::check_proof_stream(in, io::source_name(file));
   if (!report.readable) {
     std::cerr << "coba: " << report.error << '\n';
     return kExitBadInput;
@@ -73,10 +75,11 @@ class InstanceSource {
   std::optional<model::LoadResult> loaded_;
 };
 
-int check_clearing(const std::string& file, InstanceSource& instance, double epsilon) {
+int check_clearing(const std::string& file, const std::string& text, InstanceSource& instance, double epsilon) {
   const model::Instance* inst = instance.get(file);
   if (inst == nullptr) return kExitBadInput;
-  const proofs::ClearingCheckReport r = proofs::check_clearing_certificate_file(file, *inst, epsilon);
+  std::istringstream in(text);
+  const proofs::ClearingCheckReport r = proofs::check_clearing_certificate(in, io::source_name(file), *inst, epsilon);
   if (!r.readable) {
     std::cerr << "coba: " << r.error << '\n';
     return kExitBadInput;
@@ -100,18 +103,21 @@ int run_check(const ProofCheckOptions& opt) {
   InstanceSource instance(opt.instance);
   int code = kExitOk;
   for (const std::string& file : opt.files) {
-    std::ifstream in(file);
-    if (!in) {
-      std::cerr << "coba: cannot open " << file << '\n';
-      code = kExitBadInput;
+    // Read once (a pipe or `-` cannot be read twice): the first meaningful
+    // line tells the format, then its checker reads the text.
+    const io::InputText input = io::read_input(file, io::Expect::Text);
+    if (!input.ok()) {
+      std::cerr << "coba: " << input.error.describe() << '\n';
+      code = std::max(code, kExitBadInput);
       continue;
     }
-    const std::string head = proofs::first_meaningful_line(in);
+    std::istringstream peek(input.text);
+    const std::string head = proofs::first_meaningful_line(peek);
     int c = kExitOk;
     if (head == "coba-clearing-certificate 1") {
-      c = check_clearing(file, instance, opt.epsilon);
+      c = check_clearing(file, input.text, instance, opt.epsilon);
     } else if (head == "qcn-proof 1" || head.rfind("qcn-proof", 0) == 0 || head.empty()) {
-      c = check_qcn(file);  // its own messages for empty files and other versions
+      c = check_qcn(file, input.text);  // its own messages for empty files and other versions
     } else {
       std::cerr << "coba: " << file << ": expected `qcn-proof 1` or `coba-clearing-certificate 1`, found \"" << head
                 << "\"\n";

@@ -8,6 +8,8 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/io/number.hpp"
+#include "coba/options.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
 #include "coba/solver/repair.hpp"
@@ -77,14 +79,27 @@ void print_report(std::ostream& out, const solver::RepairResult& r, const Repair
     return;
   }
   for (const solver::NodeShift& s : r.shifts) {
-    fmt::print(out, "{}: start {} -> {} (shift {:+})\n", s.node, s.old_start, s.new_start, s.shift + 0.0);
+    const std::string shift = io::human_number(s.shift);
+    fmt::print(out, "{}: start {} -> {} (shift {}{})\n", s.node, io::human_number(s.old_start),
+               io::human_number(s.new_start), shift.front() == '-' ? "" : "+", shift);
   }
-  fmt::print(out, "squared shift: {}\n", r.squared_distance);
+  fmt::print(out, "squared shift: {}\n", io::human_number(r.squared_distance));
   if (r.squared_distance == 0.0) fmt::print(out, "the given schedule already meets every constraint\n");
   if (r.status == solver::RepairStatus::Limit) fmt::print(out, "{}\n", r.explanation);
 }
 
 int run_repair(const RepairCommandOptions& opt) {
+  // Files are opened before the work, so that a path that cannot be written
+  // fails at once.
+  const std::string output = opt.output.empty() ? std::string(kStdoutName) : opt.output;
+  const bool to_stdout = output == kStdoutName;
+  OpenedOutputs outputs = open_outputs({opt.instance, opt.allocation}, {output, opt.proof});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
+  AtomicFile& out_file = *outputs.files[0];
+  AtomicFile* const proof_file = outputs.files[1].get();
   const model::LoadResult loaded = model::load_instance(opt.instance);
   if (!loaded.error.message.empty()) {
     std::cerr << "coba: " << loaded.error.describe() << '\n';
@@ -101,25 +116,6 @@ int run_repair(const RepairCommandOptions& opt) {
     std::cerr << "coba: " << read.error.describe() << '\n';
     return kExitBadInput;
   }
-  // Files are opened before the work, so that a path that cannot be written
-  // fails at once.
-  const bool to_stdout = opt.output.empty() || opt.output == "-";
-  std::unique_ptr<AtomicFile> out_file, proof_file;
-  if (!to_stdout) {
-    out_file = std::make_unique<AtomicFile>(opt.output);
-    if (!out_file->is_open()) {
-      std::cerr << "coba: " << opt.output << ": cannot write the allocation file\n";
-      return kExitBadInput;
-    }
-  }
-  if (!opt.proof.empty()) {
-    proof_file = std::make_unique<AtomicFile>(opt.proof);
-    if (!proof_file->is_open()) {
-      std::cerr << "coba: " << opt.proof << ": cannot write the proof file\n";
-      return kExitBadInput;
-    }
-  }
-
   solver::RepairOptions options;
   options.margin = opt.margin;
   options.qp_limit = opt.qp_limit;
@@ -135,7 +131,7 @@ int run_repair(const RepairCommandOptions& opt) {
   if (opt.stats) std::cerr << solver::format_stats(r.stats);
 
   std::string error;
-  if (proof_file) {
+  if (proof_file != nullptr) {
     if (r.proof.empty()) {
       std::cerr << "coba: no proof written to " << opt.proof
                 << (r.status == solver::RepairStatus::Infeasible
@@ -150,15 +146,7 @@ int run_repair(const RepairCommandOptions& opt) {
     }
   }
   if (!r.has_schedule) return kExitNegative;
-  if (to_stdout) {
-    model::write_allocation(std::cout, r.allocation);
-    return kExitOk;
-  }
-  model::write_allocation(out_file->stream(), r.allocation);
-  if (!out_file->commit(error)) {
-    std::cerr << "coba: " << error << '\n';
-    return kExitBadInput;
-  }
+  if (!finish_output(out_file, [&](std::ostream& o) { model::write_allocation(o, r.allocation); })) return kExitBadInput;
   return kExitOk;
 }
 
@@ -173,13 +161,13 @@ void add_repair_commands(CLI::App& app, int& exit_code) {
       "or to standard output (the report then goes to standard error). Exit 0 repaired, 1 no schedule exists for "
       "these winners (or none was found within --qp-limit; the message says which) or the cut or winners are "
       "wrong, 2 unreadable input");
-  repair->add_option("instance", opt->instance, "Instance file (coba-instance 1)")->required();
+  repair->add_option("instance", opt->instance, "Instance file (coba-instance 1; -: standard input)")->required();
   repair->add_option("allocation", opt->allocation, "Allocation file (coba-allocation 1)")->required();
   repair->add_option("-o,--output", opt->output,
                      "Write the repaired allocation here (default '-': standard output, the report to standard error)");
   repair->add_option("--margin", opt->margin,
                      "Separation of strict comparisons: margin x min(1, shortest awarded duration), at least 1e-5")
-      ->check(CLI::PositiveNumber)
+      ->check(above(0))
       ->capture_default_str();
   repair->add_option("--qp-limit", opt->qp_limit, "Most QPs (Ipopt solves) the search may use (0: no limit)")
       ->capture_default_str();

@@ -7,6 +7,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
 #include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/simulation.hpp"
@@ -25,6 +26,11 @@ struct SimCommandOptions {
 };
 
 int run_sim(const SimCommandOptions& opt) {
+  OpenedOutputs outputs = open_outputs({opt.config}, {opt.trace});
+  if (!outputs.ok()) {
+    std::cerr << "coba sim: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
   std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sim");
   if (!loaded) return kExitBadInput;
   sim::SimConfig& config = *loaded;
@@ -48,14 +54,9 @@ int run_sim(const SimCommandOptions& opt) {
     const sim::RunResult result =
         sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = !opt.trace.empty()});
     for (const auto& [name, value] : sim::stat_items(result)) std::cout << name << ": " << fmt::format("{}", value) << '\n';
-    if (!opt.trace.empty()) {
-      AtomicFile out(opt.trace);
-      std::string error;
-      if (out.is_open()) sim::write_trace(out.stream(), result.trace, config);
-      if (!out.is_open() || !out.commit(error)) {
-        std::cerr << "coba sim: " << opt.trace << ": cannot write the trace" << (error.empty() ? "" : ": " + error) << '\n';
-        return kExitBadInput;
-      }
+    if (outputs.files[0] != nullptr &&
+        !finish_output(*outputs.files[0], [&](std::ostream& o) { sim::write_trace(o, result.trace, config); })) {
+      return kExitBadInput;
     }
     return kExitOk;
   }
@@ -82,13 +83,13 @@ int run_sim(const SimCommandOptions& opt) {
 void add_sim_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<SimCommandOptions>();
   CLI::App* cmd = app.add_subcommand("sim", "Run the disaster-response simulation (paper §5; docs/sim.md); prints NCT, NFT and statistics");
-  cmd->add_option("--config", opt->config, "Config file (JSON, docs/sim.md; data/paper/table1.json holds Table 1); default: Table 1");
+  cmd->add_option("--config", opt->config, "Config file (JSON, docs/sim.md; data/paper/table1.json holds Table 1; -: standard input); default: Table 1");
   cmd->add_option("--seed", opt->seed, "Seed (overrides the config's run.seed)");
-  cmd->add_option("--steps", opt->steps, "Time steps (overrides run.steps)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--steps", opt->steps, "Time steps (overrides run.steps)")->check(at_least(0));
   cmd->add_option("--approach", opt->approach, "coba, traderbots or cobos (overrides run.approach)");
   cmd->add_option("--trace", opt->trace, "Write the event log (JSON lines) here");
   cmd->add_option("--runs", opt->runs, "Independent runs, seeds seed, seed+1, ...; prints mean and standard deviation")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(1))
       ->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Threads for --runs (0: one per core)")->capture_default_str();
   cmd->callback([opt, &exit_code] { exit_code = run_sim(*opt); });

@@ -1,4 +1,5 @@
 // coba solve INSTANCE: the exact clearing (SPEC §4) by branch-and-bound or CBC.
+#include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
 #include <memory>
@@ -7,6 +8,9 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
+#include "coba/options.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
@@ -30,6 +34,14 @@ struct SolveOptions {
 };
 
 int run_solve(const SolveOptions& opt) {
+  OpenedOutputs outputs = open_outputs({opt.instance}, {opt.output, opt.proof, opt.write_lp});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
+  AtomicFile* const allocation_file = outputs.files[0].get();
+  AtomicFile* const proof_file = outputs.files[1].get();
+  AtomicFile* const lp_file = outputs.files[2].get();
   const model::LoadResult loaded = model::load_instance(opt.instance);
   if (!loaded.error.message.empty()) {
     std::cerr << "coba: " << loaded.error.describe() << '\n';
@@ -44,13 +56,12 @@ int run_solve(const SolveOptions& opt) {
   solver::ClearingOptions co;
   co.time_limit_s = opt.time_limit;
   co.node_limit = opt.node_limit;
-  if (!opt.write_lp.empty()) {
-    AtomicFile lp(opt.write_lp);
+  if (lp_file != nullptr) {
     std::string error;
     solver::MilpOptions mo;
     mo.limits = co;
-    const solver::LpExport exported = lp.is_open() ? solver::write_lp(ix, mo, lp.stream()) : solver::LpExport{};
-    if (!lp.is_open() || !exported.ok || !lp.commit(error)) {
+    const solver::LpExport exported = solver::write_lp(ix, mo, lp_file->stream());
+    if (!exported.ok || !lp_file->commit(error)) {
       std::cerr << "coba: " << opt.write_lp << ": cannot write the LP: " << (exported.error.empty() ? error : exported.error)
                 << '\n';
       return kExitBadInput;
@@ -78,40 +89,32 @@ int run_solve(const SolveOptions& opt) {
   } else {
     r = solver::solve_branch_and_bound(ix, co, &stats, opt.proof.empty() ? nullptr : &certificate);
   }
-  if (!opt.proof.empty()) {
+  if (proof_file != nullptr) {
     if (r.status == solver::ClearingStatus::Limit) {
       std::cerr << "coba: stopped by a limit: nothing proven, no certificate written to " << opt.proof << '\n';
     } else {
-      AtomicFile out(opt.proof);
       std::string error;
-      if (!out.is_open()) {
-        std::cerr << "coba: " << opt.proof << ": cannot write the certificate\n";
-        return kExitBadInput;
-      }
-      certificate.write(out.stream(), r, co.tolerance);
-      if (!out.commit(error)) {
+      certificate.write(proof_file->stream(), r, co.tolerance);
+      if (!proof_file->commit(error)) {
         std::cerr << "coba: " << error << '\n';
         return kExitBadInput;
       }
     }
   }
 
-  if (r.has_allocation && !opt.output.empty()) {
-    AtomicFile out(opt.output);
+  if (r.has_allocation && allocation_file != nullptr) {
     std::string error;
-    if (!out.is_open()) {
-      std::cerr << "coba: " << opt.output << ": cannot write the allocation\n";
-      return kExitBadInput;
-    }
-    model::write_allocation(out.stream(), r.allocation);
-    if (!out.commit(error)) {
+    model::write_allocation(allocation_file->stream(), r.allocation);
+    if (!allocation_file->commit(error)) {
       std::cerr << "coba: " << error << '\n';
       return kExitBadInput;
     }
   }
+  // The report goes where the allocation does not.
+  std::FILE* const report_to = opt.output == kStdoutName ? stderr : stdout;
   if (opt.json) {
     nlohmann::json j;
-    j["instance"] = opt.instance;
+    j["instance"] = io::source_name(opt.instance);
     j["backend"] = opt.backend;
     j["status"] = solver::to_string(r.status);
     if (r.has_allocation) {
@@ -144,21 +147,22 @@ int run_solve(const SolveOptions& opt) {
                   {"root_bound", stats.root_bound},
                   {"seconds", stats.seconds}};
     }
-    std::cout << j.dump(2) << '\n';
+    fmt::print(report_to, "{}\n", j.dump(2));
   } else {
     switch (r.status) {
       case solver::ClearingStatus::Optimal:
-        fmt::print("{}: optimal, cost {}\n", opt.instance, r.cost);
+        fmt::print(report_to, "{}: optimal, cost {}\n", io::source_name(opt.instance), io::human_number(r.cost));
         break;
       case solver::ClearingStatus::Unallocatable:
-        fmt::print("{}: unallocatable ({}): {}\n", opt.instance, solver::to_string(r.reason), r.explanation);
+        fmt::print(report_to, "{}: unallocatable ({}): {}\n", io::source_name(opt.instance), solver::to_string(r.reason), r.explanation);
         break;
       case solver::ClearingStatus::Limit:
         if (r.has_allocation) {
-          fmt::print("{}: limit reached: best cost {}, lower bound {} (gap {:.3g}%)\n", opt.instance, r.cost, r.lower_bound,
+          fmt::print(report_to, "{}: limit reached: best cost {}, lower bound {} (gap {:.3g}%)\n", io::source_name(opt.instance), io::human_number(r.cost),
+                     io::human_number(r.lower_bound),
                      r.cost > 0 ? 100.0 * (r.cost - r.lower_bound) / r.cost : 0.0);
         } else {
-          fmt::print("{}: limit reached: no allocation found, lower bound {}\n", opt.instance, r.lower_bound);
+          fmt::print(report_to, "{}: limit reached: no allocation found, lower bound {}\n", io::source_name(opt.instance), io::human_number(r.lower_bound));
         }
         break;
     }
@@ -167,10 +171,10 @@ int run_solve(const SolveOptions& opt) {
         std::string who = a.winner == model::WinnerKind::Reserve ? "reserve"
                           : a.winner == model::WinnerKind::Indirect ? a.robot + " via " + a.executor
                                                                      : a.robot;
-        fmt::print("  {} -> {} at {} (cost {})\n", a.node, who, a.start, a.cost.value_or(0.0));
+        fmt::print(report_to, "  {} -> {} at {} (cost {})\n", a.node, who, io::human_number(a.start), io::human_number(a.cost.value_or(0.0)));
       }
     }
-    if (opt.stats) fmt::print("{}", opt.backend == "cbc" ? solver::format_stats(milp_stats) : solver::format_stats(stats));
+    if (opt.stats) fmt::print(report_to, "{}", opt.backend == "cbc" ? solver::format_stats(milp_stats) : solver::format_stats(stats));
   }
   switch (r.status) {
     case solver::ClearingStatus::Optimal: return kExitOk;
@@ -187,14 +191,14 @@ void add_solve_commands(CLI::App& app, int& exit_code) {
   CLI::App* solve = app.add_subcommand(
       "solve", "Clear one auction exactly: the minimum-cost allocation, or why none exists; exit 0 optimal, 1 "
                "unallocatable, 2 bad input, 3 stopped by a limit");
-  solve->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md)")->required();
+  solve->add_option("instance", opt->instance, "Instance file (JSON, docs/instance-format.md; -: standard input)")->required();
   solve->add_option("--backend", opt->backend, "bb (branch-and-bound, certificates) or cbc (the MILP, by COIN-OR CBC)")
       ->check(CLI::IsMember({"bb", "cbc"}))
       ->capture_default_str();
   solve->add_option("--write-lp", opt->write_lp, "Also write the MILP in CPLEX LP format, for other solvers");
-  solve->add_option("--time-limit", opt->time_limit, "Seconds (0: none)")->check(CLI::NonNegativeNumber);
+  solve->add_option("--time-limit", opt->time_limit, "Seconds (0: none)")->check(at_least(0));
   solve->add_option("--node-limit", opt->node_limit, "Search nodes (0: none)");
-  solve->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md)");
+  solve->add_option("-o,--output", opt->output, "Write the allocation (docs/allocation-format.md; -: standard output)");
   solve->add_option("--proof", opt->proof,
                     "Write an optimality (or unallocatability) certificate (docs/clearing-certificate.md)");
   solve->add_flag("--json", opt->json, "Print the result as JSON");

@@ -9,6 +9,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
 #include "coba/temporal/generate.hpp"
 #include "coba/temporal/io.hpp"
 #include "coba/temporal/path_consistency.hpp"
@@ -22,6 +23,7 @@ using namespace coba::temporal;
 
 struct PcOptions {
   std::vector<std::string> files;
+  bool status = false;
   bool print = false;
   bool json = false;
   std::string proof;
@@ -29,6 +31,7 @@ struct PcOptions {
 
 struct SolveCommandOptions {
   std::vector<std::string> files;
+  bool status = false;
   bool print_scenario = false;
   bool print_endpoints = false;
   bool json = false;
@@ -68,40 +71,62 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-// Reads and validates every file before anything runs; reports the first
-// error and returns false. Networks stay constraint lists, each made dense
-// in turn into one reused matrix (five A(1000) networks held dense cost
+// Reads every file before anything runs. A file that cannot be read is
+// reported and skipped: the others are still decided, and the command exits 2
+// at the end (`unreadable` is set). Networks stay constraint lists, each made
+// dense in turn into one reused matrix (five A(1000) networks held dense cost
 // 2,500 fresh pages, about 28 ms here).
-bool read_all(const std::vector<std::string>& files, std::vector<std::pair<std::string, ConstraintList>>& out) {
+std::vector<std::pair<std::string, ConstraintList>> read_all(const std::vector<std::string>& files, bool& unreadable) {
+  std::vector<std::pair<std::string, ConstraintList>> out;
+  unreadable = false;
   for (const std::string& file : files) {
     ListReadResult r = read_network_file_lists(file);
     if (!r.ok()) {
       std::cerr << "coba: " << r.error.describe() << '\n';
-      return false;
+      unreadable = true;
+      continue;
     }
     for (ConstraintList& net : r.networks) out.emplace_back(file, std::move(net));
   }
-  return true;
+  return out;
 }
+
+/// The exit code of a command over many networks: 2 when a file was
+/// unreadable; else, with --status, 1 when some network is inconsistent, 3
+/// when some is undecided (and none inconsistent); else 0.
+struct Verdicts {
+  bool unreadable = false;
+  bool inconsistent = false;
+  bool undecided = false;
+  [[nodiscard]] int exit_code(bool status) const {
+    if (unreadable) return kExitBadInput;
+    if (!status) return kExitOk;
+    if (inconsistent) return kExitNegative;
+    return undecided ? kExitUnknown : kExitOk;
+  }
+};
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Opens the --proof file (if one was asked for); false after reporting failure.
-bool open_proof(const std::string& path, std::unique_ptr<AtomicFile>& proof) {
-  if (path.empty()) return true;
-  proof = std::make_unique<AtomicFile>(path);
-  if (proof->is_open()) return true;
-  std::cerr << "coba: cannot write " << path << '\n';
-  return false;
+// Opens the --proof file (if one was asked for) before any work; it may be
+// none of the inputs. False after reporting failure.
+bool open_proof(const std::vector<std::string>& files, const std::string& path, std::unique_ptr<AtomicFile>& proof) {
+  OpenedOutputs outputs = open_outputs(files, {path});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
+    return false;
+  }
+  proof = std::move(outputs.files[0]);
+  return true;
 }
 
 int run_pc(const PcOptions& opt) {
-  std::vector<std::pair<std::string, ConstraintList>> nets;
-  if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
-  if (!open_proof(opt.proof, proof)) return kExitBadInput;
+  if (!open_proof(opt.files, opt.proof, proof)) return kExitBadInput;
+  Verdicts verdicts;
+  const auto nets = read_all(opt.files, verdicts.unreadable);
   int refuted = 0;
   Network closed;
   for (const auto& [file, input] : nets) {
@@ -117,6 +142,7 @@ int run_pc(const PcOptions& opt) {
     PcStats stats;
     const PcOutcome outcome = enforce_path_consistency(closed, writer.get(), &stats);
     const double secs = seconds_since(start);
+    verdicts.inconsistent |= !outcome.consistent;
     if (!outcome.consistent && writer) {
       writer->empty(outcome.empty_i, outcome.empty_j);
       writer->write_unsat(proof->stream());
@@ -143,20 +169,20 @@ int run_pc(const PcOptions& opt) {
   if (proof && refuted == 0) {
     // Path consistency proves nothing about a network it closes.
     std::cerr << "coba: no network was refuted; no proof written to " << opt.proof << '\n';
-    return kExitOk;
+    return verdicts.exit_code(opt.status);
   }
   if (proof && !proof->commit(error)) {
     std::cerr << "coba: " << error << '\n';
     return kExitBadInput;
   }
-  return kExitOk;
+  return verdicts.exit_code(opt.status);
 }
 
 int run_solve(const SolveCommandOptions& opt) {
-  std::vector<std::pair<std::string, ConstraintList>> nets;
-  if (!read_all(opt.files, nets)) return kExitBadInput;
   std::unique_ptr<AtomicFile> proof;
-  if (!open_proof(opt.proof, proof)) return kExitBadInput;
+  if (!open_proof(opt.files, opt.proof, proof)) return kExitBadInput;
+  Verdicts verdicts;
+  const auto nets = read_all(opt.files, verdicts.unreadable);
   SolveOptions options;
   options.node_limit = opt.node_limit;
   options.time_limit_s = opt.time_limit;
@@ -170,6 +196,8 @@ int run_solve(const SolveCommandOptions& opt) {
   // What is printed for one decided network.
   auto report = [&](const std::string& file, const Network& input, const SolveResult& result) {
     const SolveStats& s = result.stats;
+    verdicts.inconsistent |= result.status == SolveStatus::Inconsistent;
+    verdicts.undecided |= result.status == SolveStatus::Unknown;
     if (opt.json) {
       const char* verdict = result.status == SolveStatus::Consistent ? "true"
                             : result.status == SolveStatus::Inconsistent ? "false" : "null";
@@ -233,7 +261,7 @@ int run_solve(const SolveCommandOptions& opt) {
     std::cerr << "coba: " << error << '\n';
     return kExitBadInput;
   }
-  return kExitOk;
+  return verdicts.exit_code(opt.status);
 }
 
 int run_gen(const GenOptions& opt) {
@@ -247,18 +275,12 @@ int run_gen(const GenOptions& opt) {
     const std::string name = fmt::format("{}-n{}-d{}-l{}-s{}", opt.model, opt.n, opt.degree, opt.label_size, p.seed);
     write_gqr(text, opt.model == "nebel" ? random_network(p, name) : planted_network(p, name));
   }
-  if (opt.output.empty() || opt.output == "-") {
-    std::cout << text.str();
-    return kExitOk;
-  }
-  AtomicFile out(opt.output);
-  out.stream() << text.str();
-  std::string error;
-  if (!out.is_open() || !out.commit(error)) {
-    std::cerr << "coba: cannot write " << opt.output << (error.empty() ? "" : ": " + error) << '\n';
+  OpenedOutputs outputs = open_outputs({}, {opt.output.empty() ? std::string(kStdoutName) : opt.output});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
     return kExitBadInput;
   }
-  return kExitOk;
+  return finish_output(*outputs.files[0], [&](std::ostream& o) { o << text.str(); }) ? kExitOk : kExitBadInput;
 }
 
 }  // namespace
@@ -269,7 +291,8 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
 
   auto pc_opt = std::make_shared<PcOptions>();
   CLI::App* pc = temporal->add_subcommand("pc", "Enforce path consistency; prints '#<name>: 1' (closed) or ': 0' (refuted)");
-  pc->add_option("files", pc_opt->files, "GQR or JSON network files")->required()->check(CLI::ExistingFile);
+  pc->add_option("files", pc_opt->files, "GQR or JSON network files (-: standard input)")->required();
+  pc->add_flag("--status", pc_opt->status, "Exit 1 if some network is inconsistent, 3 if some is undecided, 0 otherwise; without it the exit code is 0 whatever the verdicts (2: a file was unreadable, the others still decided)");
   pc->add_flag("--print", pc_opt->print, "Print each closed network (GQR format)");
   pc->add_flag("--json", pc_opt->json, "One JSON object per network");
   pc->add_option("--proof", pc_opt->proof, "Write refutation proofs of the refuted networks to this file");
@@ -277,7 +300,8 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
 
   auto solve_opt = std::make_shared<SolveCommandOptions>();
   CLI::App* sv = temporal->add_subcommand("solve", "Decide consistency; prints '#<name>: 1' or ': 0' (or unknown at a limit)");
-  sv->add_option("files", solve_opt->files, "GQR or JSON network files")->required()->check(CLI::ExistingFile);
+  sv->add_option("files", solve_opt->files, "GQR or JSON network files (-: standard input)")->required();
+  sv->add_flag("--status", solve_opt->status, "Exit 1 if some network is inconsistent, 3 if some is undecided (none inconsistent), 0 otherwise; without it the exit code is 0 whatever the verdicts (2: a file was unreadable, the others still decided)");
   sv->add_flag("--print-scenario", solve_opt->print_scenario, "Print the consistent scenario (GQR format)");
   sv->add_flag("--print-endpoints", solve_opt->print_endpoints, "Print 'var lo hi' for each variable of a solution");
   sv->add_flag("--json", solve_opt->json, "One JSON object per network");
@@ -285,24 +309,24 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
   sv->add_option("--proof", solve_opt->proof, "Write a proof per network (model or refutation) to this file");
   sv->add_option("--node-limit", solve_opt->node_limit, "Stop with 'unknown' after this many search nodes (0: none)");
   sv->add_option("--time-limit", solve_opt->time_limit, "Stop with 'unknown' after this many seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   sv->add_flag("--no-local-search", solve_opt->no_local_search, "Do not run min-conflicts local search (it joins at the first restart or after 20 ms)");
   sv->add_option("--threads", solve_opt->threads,
                  "2: networks are decided two at a time, and a search left alone takes the idle core for a "
                  "second tree search (see --second-search), then the local search; 1: one thread, where the "
                  "tree search and the local search take turns (--proof: one network at a time)")
-      ->check(CLI::Range(1, 2))
+      ->check(between(1, 2))
       ->capture_default_str();
   sv->add_option("--second-search", solve_opt->second_search,
                  "With --threads 2: seconds the second thread runs a second tree search (half the restart unit) "
                  "before the local search; the first to decide answers (0: none; not with --proof)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0))
       ->capture_default_str();
   sv->add_flag("--no-restarts", solve_opt->no_restarts, "Do not restart the search");
   sv->add_flag("--no-nogoods", solve_opt->no_nogoods, "Do not learn nogoods at restarts");
   sv->add_option("--restart-unit", solve_opt->restart_unit, "Backtracks per unit of the Luby restart schedule")
       ->capture_default_str()
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+      ->check(between(1, static_cast<double>(std::uint64_t{1} << 40U)));
   sv->add_option("--scope", solve_opt->scope, "Triangles revised in search: chordal (partial path consistency) or complete")
       ->check(CLI::IsMember({"chordal", "complete"}))
       ->capture_default_str();
@@ -312,14 +336,14 @@ void add_temporal_commands(CLI::App& app, int& exit_code) {
   CLI::App* gen = temporal->add_subcommand("gen", "Write random networks in GQR format");
   gen->add_option("--model", gen_opt->model, "nebel: A(n,d,l); planted: a hidden solution, always consistent")
       ->capture_default_str();
-  gen->add_option("-n,--nodes", gen_opt->n, "Number of intervals")->check(CLI::Range(1, kMaxVariables))->capture_default_str();
+  gen->add_option("-n,--nodes", gen_opt->n, "Number of intervals")->check(between(1, kMaxVariables))->capture_default_str();
   gen->add_option("-d,--degree", gen_opt->degree, "Average degree: round(n*d/2) constrained pairs")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(at_least(0))->capture_default_str();
   gen->add_option("-l,--label-size", gen_opt->label_size, "Average label size (1..13)")
-      ->check(CLI::Range(1.0, 13.0))->capture_default_str();
-  gen->add_option("-c,--count", gen_opt->count, "Number of networks")->check(CLI::Range(1, 1000000))->capture_default_str();
+      ->check(between(1, 13))->capture_default_str();
+  gen->add_option("-c,--count", gen_opt->count, "Number of networks")->check(between(1, 1000000))->capture_default_str();
   gen->add_option("-s,--seed", gen_opt->seed, "Seed of the first network (the k-th uses seed+k)")->capture_default_str();
-  gen->add_option("-o,--output", gen_opt->output, "Output file (default: standard output)");
+  gen->add_option("-o,--output", gen_opt->output, "Output file (default, or -: standard output)");
   gen->callback([gen_opt, &exit_code] { exit_code = run_gen(*gen_opt); });
 }
 

@@ -7,6 +7,9 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
+#include "coba/options.hpp"
 #include "coba/model/load.hpp"
 #include "coba/verify/check.hpp"
 #include "coba/verify/gantt.hpp"
@@ -43,7 +46,7 @@ std::optional<Inputs> load_inputs(const std::string& instance_path, const std::s
     return std::nullopt;
   }
   if (!loaded.problems.empty()) {
-    std::cerr << "coba: " << instance_path << ": instance is not meaningful: " << loaded.problems.size() << " problem"
+    std::cerr << "coba: " << io::source_name(instance_path) << ": instance is not meaningful: " << loaded.problems.size() << " problem"
               << (loaded.problems.size() == 1 ? "" : "s") << '\n';
     for (const model::Problem& p : loaded.problems) std::cerr << "  " << p.describe() << '\n';
     return std::nullopt;
@@ -57,6 +60,10 @@ std::optional<Inputs> load_inputs(const std::string& instance_path, const std::s
 }
 
 int run_verify(const VerifyOptions& opt) {
+  if (const std::string conflict = output_conflict({opt.instance, opt.allocation}, {}); !conflict.empty()) {
+    std::cerr << "coba: " << conflict << '\n';
+    return kExitBadInput;
+  }
   const std::optional<Inputs> inputs = load_inputs(opt.instance, opt.allocation);
   if (!inputs) return kExitBadInput;
   const verify::Report report = verify::check_allocation(inputs->instance, inputs->allocation, {opt.epsilon});
@@ -64,12 +71,12 @@ int run_verify(const VerifyOptions& opt) {
     fmt::print("{}\n", verify::report_json(report).dump(2));
   } else {
     for (const verify::Violation& v : report.violations) fmt::print("{}\n", v.describe());
-    const std::string cost = report.computed_total_cost ? fmt::format("total cost {}", *report.computed_total_cost)
+    const std::string cost = report.computed_total_cost ? fmt::format("total cost {}", io::human_number(*report.computed_total_cost, opt.epsilon))
                                                         : std::string("total cost unknown");
     if (report.valid()) {
-      fmt::print("{}: valid ({} awards, {})\n", opt.allocation, inputs->allocation.awards.size(), cost);
+      fmt::print("{}: valid ({} awards, {})\n", io::source_name(opt.allocation), inputs->allocation.awards.size(), cost);
     } else {
-      fmt::print("{}: INVALID: {} violation{} ({} awards, {})\n", opt.allocation, report.violations.size(),
+      fmt::print("{}: INVALID: {} violation{} ({} awards, {})\n", io::source_name(opt.allocation), report.violations.size(),
                  report.violations.size() == 1 ? "" : "s", inputs->allocation.awards.size(), cost);
     }
   }
@@ -77,18 +84,17 @@ int run_verify(const VerifyOptions& opt) {
 }
 
 int run_gantt(const GanttOptions& opt) {
+  OpenedOutputs outputs = open_outputs({opt.instance, opt.allocation}, {opt.output});
+  if (!outputs.ok()) {
+    std::cerr << "coba: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
   const std::optional<Inputs> inputs = load_inputs(opt.instance, opt.allocation);
   if (!inputs) return kExitBadInput;
   const verify::Report report = verify::check_allocation(inputs->instance, inputs->allocation, {opt.epsilon});
-  AtomicFile out(opt.output);
-  if (!out.is_open()) {
-    std::cerr << "coba: cannot write " << opt.output << '\n';
-    return kExitBadInput;
-  }
-  out.stream() << verify::render_gantt_svg(inputs->instance, inputs->allocation, report);
-  std::string error;
-  if (!out.commit(error)) {
-    std::cerr << "coba: " << error << '\n';
+  if (!finish_output(*outputs.files[0], [&](std::ostream& o) {
+        o << verify::render_gantt_svg(inputs->instance, inputs->allocation, report);
+      })) {
     return kExitBadInput;
   }
   // The chart shows an invalid allocation as well: that is not a failure of this command.
@@ -98,8 +104,10 @@ int run_gantt(const GanttOptions& opt) {
 }
 
 CLI::Option* add_epsilon(CLI::App* cmd, double& epsilon) {
-  return cmd->add_option("--epsilon", epsilon, "Tolerance of every comparison (a <= b means a <= b + epsilon)")
-      ->check(CLI::NonNegativeNumber)
+  return cmd->add_option("--epsilon", epsilon,
+                         "Tolerance of every comparison (a <= b means a <= b + epsilon): a number from 0 to 1, for "
+                         "rounding, not a slack")
+      ->check(between(0, 1))
       ->capture_default_str();
 }
 
@@ -109,8 +117,8 @@ void add_verify_commands(CLI::App& app, int& exit_code) {
   auto vopt = std::make_shared<VerifyOptions>();
   CLI::App* verify_cmd = app.add_subcommand(
       "verify", "Check an allocation against its instance, every rule; exit 0 valid, 1 invalid, 2 unreadable");
-  verify_cmd->add_option("instance", vopt->instance, "Instance file (coba-instance 1)")->required();
-  verify_cmd->add_option("allocation", vopt->allocation, "Allocation file (coba-allocation 1)")->required();
+  verify_cmd->add_option("instance", vopt->instance, "Instance file (coba-instance 1; -: standard input)")->required();
+  verify_cmd->add_option("allocation", vopt->allocation, "Allocation file (coba-allocation 1; -: standard input)")->required();
   add_epsilon(verify_cmd, vopt->epsilon);
   verify_cmd->add_flag("--json", vopt->json, "Print the report as JSON");
   verify_cmd->callback([vopt, &exit_code] { exit_code = run_verify(*vopt); });
@@ -118,9 +126,9 @@ void add_verify_commands(CLI::App& app, int& exit_code) {
   auto gopt = std::make_shared<GanttOptions>();
   CLI::App* gantt = app.add_subcommand(
       "gantt", "Draw an allocation as a Gantt chart (SVG), violations in red; exit 0 written, 2 unreadable");
-  gantt->add_option("instance", gopt->instance, "Instance file (coba-instance 1)")->required();
-  gantt->add_option("allocation", gopt->allocation, "Allocation file (coba-allocation 1)")->required();
-  gantt->add_option("-o,--output", gopt->output, "SVG file to write")->required();
+  gantt->add_option("instance", gopt->instance, "Instance file (coba-instance 1; -: standard input)")->required();
+  gantt->add_option("allocation", gopt->allocation, "Allocation file (coba-allocation 1; -: standard input)")->required();
+  gantt->add_option("-o,--output", gopt->output, "SVG file to write (-: standard output)")->required();
   add_epsilon(gantt, gopt->epsilon);
   gantt->callback([gopt, &exit_code] { exit_code = run_gantt(*gopt); });
 }

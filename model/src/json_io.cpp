@@ -1,7 +1,8 @@
 #include "coba/model/json_io.hpp"
 
 #include "json_pointer.hpp"
-#include "coba/temporal/json_text.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -439,24 +440,6 @@ void read_allocation_doc(const json& doc, Allocation& out) {
   out.total_cost = optional_number(doc, "", "total_cost");
 }
 
-/// Parses `text` as JSON; on a syntax error fills `error` with its line.
-bool parse_json(std::string_view text, json& doc, InputError& error) { return temporal::parse_json_text(text, doc, error); }
-
-bool read_file(const std::string& path, std::string& text, InputError& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error.message = "cannot open file";
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    error.message = "cannot read file";
-    return false;
-  }
-  text = ss.str();
-  return true;
-}
 
 ordered_json relation_json(temporal::Relation rel, temporal::SortPair pair) {
   ordered_json names = ordered_json::array();
@@ -474,7 +457,7 @@ InstanceRead parse_instance(std::string_view text, std::string_view source) {
   InstanceRead result;
   result.error.source = source;
   json doc;
-  if (!parse_json(text, doc, result.error)) return result;
+  if (!io::parse_json(text, doc, result.error)) return result;
   try {
     read_instance_doc(doc, result);
   } catch (const ShapeError& e) {
@@ -490,7 +473,7 @@ AllocationRead parse_allocation(std::string_view text, std::string_view source) 
   AllocationRead result;
   result.error.source = source;
   json doc;
-  if (!parse_json(text, doc, result.error)) return result;
+  if (!io::parse_json(text, doc, result.error)) return result;
   try {
     read_allocation_doc(doc, result.allocation);
   } catch (const ShapeError& e) {
@@ -502,27 +485,23 @@ AllocationRead parse_allocation(std::string_view text, std::string_view source) 
 }
 
 InstanceRead read_instance_file(const std::string& path) {
-  std::string text;
-  InputError error;
-  error.source = path;
-  if (!read_file(path, text, error)) {
+  io::InputText input = io::read_input(path, io::Expect::Json);
+  if (!input.ok()) {
     InstanceRead result;
-    result.error = error;
+    result.error = std::move(input.error);
     return result;
   }
-  return parse_instance(text, path);
+  return parse_instance(input.text, io::source_name(path));
 }
 
 AllocationRead read_allocation_file(const std::string& path) {
-  std::string text;
-  InputError error;
-  error.source = path;
-  if (!read_file(path, text, error)) {
+  io::InputText input = io::read_input(path, io::Expect::Json);
+  if (!input.ok()) {
     AllocationRead result;
-    result.error = error;
+    result.error = std::move(input.error);
     return result;
   }
-  return parse_allocation(text, path);
+  return parse_allocation(input.text, io::source_name(path));
 }
 
 void write_instance(std::ostream& out, const Instance& instance) {

@@ -1,5 +1,7 @@
 #include "coba/proofs/clearing_checker.hpp"
 
+#include "coba/io/input.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -1497,14 +1499,15 @@ ClearingCheckReport check_clearing_certificate(std::istream& certificate, std::s
 
 ClearingCheckReport check_clearing_certificate_file(const std::string& path, const model::Instance& instance,
                                                     double epsilon) {
-  std::ifstream in(path);
-  if (!in) {
-    ClearingCheckReport report;
+  io::InputFile in(path, io::Expect::Text);
+  ClearingCheckReport report;
+  if (in.ok()) report = check_clearing_certificate(in.stream(), io::source_name(path), instance, epsilon);
+  if (!in.ok()) {
+    report = {};
     report.readable = false;
-    report.error = "cannot open " + path;
-    return report;
+    report.error = in.error().describe();
   }
-  return check_clearing_certificate(in, path, instance, epsilon);
+  return report;
 }
 
 std::string first_meaningful_line(std::istream& in) {

@@ -1,5 +1,7 @@
 #include "coba/proofs/qcn_checker.hpp"
 
+#include "coba/io/input.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
@@ -613,21 +615,16 @@ CheckReport check_proof_stream(std::istream& in, std::string_view source_name) {
 }
 
 CheckReport check_proof_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    CheckReport report;
+  io::InputFile in(path, io::Expect::Text);
+  CheckReport report;
+  if (in.ok()) report = check_proof_stream(in.stream(), io::source_name(path));
+  if (!in.ok()) {
+    // A guard ended the stream: its reason, not the parser's "unexpected end".
+    report = {};
     report.readable = false;
-    report.error = "cannot open " + path + ": is a directory";
-    return report;
+    report.error = in.error().describe();
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    CheckReport report;
-    report.readable = false;
-    report.error = "cannot open " + path;
-    return report;
-  }
-  return check_proof_stream(in, path);
+  return report;
 }
 
 }  // namespace coba::proofs

@@ -6,7 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "coba/temporal/json_text.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/json.hpp"
 
 namespace coba::sim {
 namespace {
@@ -244,7 +245,7 @@ ConfigRead parse_config(std::string_view text, std::string_view source) {
   ConfigRead result;
   result.error.source = source;
   json doc;
-  if (!temporal::parse_json_text(text, doc, result.error)) return result;
+  if (!io::parse_json(text, doc, result.error)) return result;
   try {
     read_doc(doc, result.config);
   } catch (const ShapeError& e) {
@@ -258,16 +259,13 @@ ConfigRead parse_config(std::string_view text, std::string_view source) {
 }
 
 ConfigRead read_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  io::InputText input = io::read_input(path, io::Expect::Json);
+  if (!input.ok()) {
     ConfigRead result;
-    result.error.source = path;
-    result.error.message = "cannot open file";
+    result.error = std::move(input.error);
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), path);
+  return parse_config(input.text, io::source_name(path));
 }
 
 std::string write_config(const SimConfig& c) {

@@ -1,21 +1,14 @@
+#include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <filesystem>
-#include <fstream>
 #include <istream>
 #include <ostream>
 #include <sstream>
 
+#include "coba/io/input.hpp"
 #include "coba/temporal/io.hpp"
 
 namespace coba::temporal {
-
-std::string InputError::describe() const {
-  std::string out = source;
-  if (line > 0) out += ":" + std::to_string(line);
-  if (!path.empty()) out += ": at " + path;
-  return out + ": " + message;
-}
 
 namespace {
 
@@ -230,35 +223,22 @@ class GqrReader {
 
 ListReadResult read_gqr_lists(std::istream& in, std::string_view source) { return GqrReader(in, source).run(); }
 
-namespace {
-ListReadResult read_stream_lists(std::istream& in, const std::string& path) {
-  int c = 0;
-  while ((c = in.peek()) != EOF && std::isspace(c) != 0) in.get();
-  in.clear();
-  in.seekg(0);
-  return (c == '{' || c == '[') ? read_json_lists(in, path) : read_gqr_lists(in, path);
-}
-}  // namespace
-
 ListReadResult read_network_file_lists(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // The format is told by the first character that is not a space. The
+  // whole input is read first (through io's guards: `-`, pipes, devices and
+  // size limits), so a pipe needs no seeking back.
+  io::InputText input = io::read_input(path, io::Expect::Text);
+  if (!input.ok()) {
     ListReadResult r;
-    r.error.source = path;
-    r.error.message = "cannot open the file";
+    r.error = std::move(input.error);
     return r;
   }
-  // The format is told by the first character that is not a space; the
-  // stream is then read from its start. A pipe (`/dev/stdin`, `<(...)`)
-  // cannot seek back, so it is read into memory first.
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    std::istringstream buffered(std::move(text).str());
-    return read_stream_lists(buffered, path);
-  }
-  return read_stream_lists(in, path);
+  const auto first = std::find_if(input.text.begin(), input.text.end(),
+                                  [](char c) { return std::isspace(static_cast<unsigned char>(c)) == 0; });
+  const bool json = first != input.text.end() && (*first == '{' || *first == '[');
+  std::istringstream in(std::move(input.text));
+  const std::string source = io::source_name(path);
+  return json ? read_json_lists(in, source) : read_gqr_lists(in, source);
 }
 
 namespace {

@@ -5,7 +5,7 @@
 #include <ostream>
 
 #include "coba/temporal/io.hpp"
-#include "coba/temporal/json_text.hpp"
+#include "coba/io/json.hpp"
 
 namespace coba::temporal {
 namespace {
@@ -81,45 +81,12 @@ ConstraintList network_from(const json& obj, const std::string& path) {
 
 }  // namespace
 
-namespace {
-int line_of(std::string_view text, std::size_t upto) {
-  upto = std::min(upto, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
-}
-}  // namespace
-
-bool parse_json_text(std::string_view text, nlohmann::json& doc, InputError& error) {
-  try {
-    doc = nlohmann::json::parse(text.begin(), text.end());
-    return true;
-  } catch (const nlohmann::json::parse_error& e) {
-    error.line = line_of(text, e.byte == 0 ? 0 : e.byte - 1);
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line L, column C: ..."
-    if (const auto colon = what.find("] "); colon != std::string::npos) what = what.substr(colon + 2);
-    error.message = "malformed JSON: " + what;
-    return false;
-  } catch (const nlohmann::json::exception& e) {
-    // A number too large for a double ("number overflow parsing '1e999'"):
-    // no position is given, so find the literal it names.
-    std::string what = e.what();
-    if (const auto colon = what.find("] "); colon != std::string::npos) what = what.substr(colon + 2);
-    const auto q0 = what.find('\''), q1 = what.rfind('\'');
-    if (q0 != std::string::npos && q1 > q0) {
-      const auto at_byte = text.find(std::string_view(what).substr(q0 + 1, q1 - q0 - 1));
-      if (at_byte != std::string_view::npos) error.line = line_of(text, at_byte);
-    }
-    error.message = "malformed JSON: " + what;
-    return false;
-  }
-}
-
 ListReadResult read_json_lists(std::istream& in, std::string_view source) {
   ListReadResult result;
   result.error.source = source;
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   json doc;
-  if (!parse_json_text(text, doc, result.error)) return result;
+  if (!io::parse_json(text, doc, result.error)) return result;
   try {
     if (doc.is_array()) {
       for (std::size_t k = 0; k < doc.size(); ++k) result.networks.push_back(network_from(doc[k], "/" + std::to_string(k)));

@@ -15,3 +15,7 @@ target_compile_definitions(test_dispatch PRIVATE COBA_EXE="$<TARGET_FILE:coba>" 
   COBA_FULL_EXE_NAME="$<TARGET_FILE_NAME:coba-full>"
   COBA_LIBEXEC_FROM_BINDIR="$<TARGET_PROPERTY:coba,COBA_LIBEXEC_FROM_BINDIR>")
 add_dependencies(test_dispatch coba)
+# Bad and hostile inputs to every command, as a table (issue 16).
+coba_test(test_hostile_inputs SOURCES test_hostile_inputs.cpp)
+target_compile_definitions(test_hostile_inputs PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
+add_dependencies(test_hostile_inputs coba)

@@ -109,11 +109,13 @@ TEST(Dispatch, HelpListsEveryCommand) {
 }
 
 TEST(Dispatch, UnknownCommandOrNoneIsBadUsage) {
-  for (const std::string args : {"no-such-command", "", "--no-such-option"}) {
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"no-such-command", "coba: unknown command \"no-such-command\" (coba --help lists them)"},
+           {"", "Run with --help for more information."},
+           {"--no-such-option", "coba: unknown option --no-such-option (coba --help lists them)"}}) {
     const CommandRun through_front = run(kFront, args);
     EXPECT_EQ(through_front.code, 2) << args << '\n' << through_front.output;
-    EXPECT_NE(through_front.output.find("Run with --help for more information."), std::string::npos)
-        << args << '\n' << through_front.output;
+    EXPECT_NE(through_front.output.find(says), std::string::npos) << args << '\n' << through_front.output;
     EXPECT_EQ(through_front.output, replace_all(run(kFull, args).output, kFull, kFront)) << args;
   }
   // --version followed by more is the full executable's to judge.

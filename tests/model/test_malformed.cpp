@@ -74,6 +74,8 @@ const std::vector<Row>& instance_rows() {
     {"missing_tree_root.json", kShape, {"missing_tree_root.json: at /tree: missing member \"root\""}},
     {"missing_auction.json", kShape, {"missing_auction.json: at /: missing member \"auction\""}},
     {"missing_auctioneer.json", kShape, {"missing_auctioneer.json: at /auction: missing member \"auctioneer\""}},
+    // A repeated key: rejected at the second key's pointer (nlohmann keeps the last value silently).
+    {"duplicate_key_node.json", kShape, {"duplicate_key_node.json: at /tree/nodes/2/duration: malformed JSON: the key \"duration\" appears twice in one object (JSON keys must be unique)"}},
     {"unknown_member_top.json", kShape, {"unknown_member_top.json: at /bid: unknown member \"bid\" (expected one of: format, name, types, subnetworks, robots, tree, bids, auction, cost_model, meta)"}},
     {"unknown_member_node.json", kShape, {"unknown_member_node.json: at /tree/nodes/1/durration: unknown member \"durration\" (expected one of: id, kind, window, location, capable, duration, children, milestones, constraints, point_constraints, meta)"}},
     {"unknown_member_robot.json", kShape, {"unknown_member_robot.json: at /robots/1/subnet: unknown member \"subnet\" (expected one of: id, type, position, speed, subnetwork, acquaintances, decompositions, meta)"}},
@@ -205,6 +207,7 @@ const std::vector<Row>& allocation_rows() {
     {"top_level_array.json", kShape, {"top_level_array.json: at /: expected an allocation object, found an array"}},
     {"format_unsupported.json", kShape, {"format_unsupported.json: at /format: unsupported format \"coba-instance 1\" (expected \"coba-allocation 1\")"}},
     {"missing_awards.json", kShape, {"missing_awards.json: at /: missing member \"awards\""}},
+    {"duplicate_key_award.json", kShape, {"duplicate_key_award.json: at /awards/1/start: malformed JSON: the key \"start\" appears twice in one object (JSON keys must be unique)"}},
     {"unknown_member_top.json", kShape, {"unknown_member_top.json: at /total: unknown member \"total\" (expected one of: format, method, awards, milestones, total_cost, meta)"}},
     {"awards_object.json", kShape, {"awards_object.json: at /awards: expected an array of awards, found an object"}},
     {"award_not_object.json", kShape, {"award_not_object.json: at /awards/1: expected an award {\"node\": .., \"robot\": .., \"start\": ..}, found a string"}},

@@ -538,10 +538,10 @@ TEST(QcnCheckerUnreadable, BinaryGarbage) {
 TEST(QcnCheckerUnreadable, MissingFileAndDirectory) {
   const CheckReport r = check_proof_file("/nonexistent/dir/proof.txt");
   EXPECT_FALSE(r.readable);
-  EXPECT_EQ(r.error, "cannot open /nonexistent/dir/proof.txt");
+  EXPECT_EQ(r.error, "/nonexistent/dir/proof.txt: cannot open: No such file or directory");
   const CheckReport d = check_proof_file("/");
   EXPECT_FALSE(d.readable);
-  EXPECT_EQ(d.error, "cannot open /: is a directory");
+  EXPECT_EQ(d.error, "/: is a directory, expected a file");
 }
 
 TEST(QcnChecker, ChecksAFileOnDisk) {

@@ -101,7 +101,7 @@ TEST(SimConfig, ValuesOutOfRangeAreAllReportedWithTheirPaths) {
 TEST(SimConfig, MissingFileIsAnInputError) {
   const ConfigRead r = read_config_file("/nonexistent/sim.json");
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.describe(), "/nonexistent/sim.json: cannot open file");
+  EXPECT_EQ(r.describe(), "/nonexistent/sim.json: cannot open: No such file or directory");
 }
 
 }  // namespace

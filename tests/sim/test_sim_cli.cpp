@@ -44,7 +44,7 @@ TEST(SimCli, ConfigErrorsNameTheFileAndPath) {
   EXPECT_EQ(r.err, "coba sim: " + bad.string() + ": at /communication/mu2: must be > 0\n");
   const CommandRun missing = run("--config " + (scratch() / "none.json").string());
   EXPECT_EQ(missing.code, 2);
-  EXPECT_TRUE(contains(missing.err, "none.json: cannot open file")) << missing.err;
+  EXPECT_TRUE(contains(missing.err, "none.json: cannot open: No such file or directory")) << missing.err;
   EXPECT_EQ(run("--approach auction --steps 1").code, 2);
 }
 

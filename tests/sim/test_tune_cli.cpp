@@ -108,7 +108,7 @@ TEST(TuneCli, BadInputNamesTheProblem) {
     EXPECT_TRUE(contains(r.err, needle)) << needle << " not in: " << r.err;
     EXPECT_EQ(r.output, "");
   };
-  expect_error(run("--config " + (scratch() / "none.json").string()), "none.json: cannot open file");
+  expect_error(run("--config " + (scratch() / "none.json").string()), "none.json: cannot open: No such file or directory");
   const auto bad = scratch() / "bad.json";
   std::ofstream(bad) << R"({"format": "coba-sim-config 1", "acquaintance": {"tau": 1.5}})";
   expect_error(run("--config " + bad.string()), bad.string() + ": at /acquaintance/tau: must lie in (0, 1)");

@@ -245,7 +245,7 @@ TEST_P(MalformedInput, ReportsFileLocationAndExpectation) {
 INSTANTIATE_TEST_SUITE_P(
     Files, MalformedInput,
     ::testing::Values(
-        Malformed{"does_not_exist.gqr", 0, "", "cannot open the file"},
+        Malformed{"does_not_exist.gqr", 0, "", "cannot open: No such file or directory"},
         Malformed{"empty.gqr", 0, "", "no network found: expected a header"},
         Malformed{"header_without_hash.gqr", 2, "", "expected '#<name>' after the max index"},
         Malformed{"header_not_a_number.gqr", 1, "", "expected a header '<max index> #<name>', found \"abc\""},

@@ -8,6 +8,7 @@
 #include <map>
 #include <utility>
 
+#include "coba/io/number.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/temporal/relation.hpp"
 #include "coba/verify/relations.hpp"
@@ -52,7 +53,8 @@ enum class Place {
   Above,    ///< not awarded, every ancestor above the cut
 };
 
-std::string num(double x) { return fmt::format("{}", x); }
+/// Numbers in messages: the shortest form that tells apart values farther apart than the default tolerance.
+std::string num(double x) { return io::human_number(x); }
 std::string span_text(const Span& s) { return fmt::format("[{}, {}]", num(s.start), num(s.end)); }
 
 std::string braces(Relation rel, temporal::SortPair pair) { return "{" + temporal::relation_names(rel, pair) + "}"; }

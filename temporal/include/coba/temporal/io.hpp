@@ -13,20 +13,13 @@
 #include <string_view>
 #include <vector>
 
+#include "coba/io/input_error.hpp"
 #include "coba/temporal/network.hpp"
 
 namespace coba::temporal {
 
-/// Where and why input could not be read. `line` is 1-based (0: no line, e.g.
-/// a missing file); `path` is a JSON pointer for JSON input.
-struct InputError {
-  std::string source;
-  int line = 0;
-  std::string path;
-  std::string message;
-  /// "file:line: message" (or "file: at /json/path: message").
-  [[nodiscard]] std::string describe() const;
-};
+/// Where and why input could not be read (coba/io/input_error.hpp).
+using InputError = io::InputError;
 
 /// Networks read from one source, or the first error. Invariant: error.message
 /// empty ⇔ success.
