@@ -1,5 +1,5 @@
 coba_test(test_verify
-  SOURCES test_relations.cpp test_check.cpp test_property.cpp test_report_output.cpp
+  SOURCES test_relations.cpp test_check.cpp test_property.cpp test_report_output.cpp test_rules_documented.cpp
   DEPS coba::verify coba::model)
 
 coba_test(test_verify_cli SOURCES test_verify_cli.cpp DEPS nlohmann_json::nlohmann_json)
