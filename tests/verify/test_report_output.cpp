@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "coba/verify/gantt.hpp"
 #include "coba/verify/json.hpp"
@@ -119,6 +120,94 @@ TEST(Gantt, OverlappingBarsOfOneLaneGetTheirOwnSubRows) {
   };
   EXPECT_NE(bar_y("B"), bar_y("E1"));
   EXPECT_EQ(bar_y("B"), bar_y("E2"));  // E2 fits after B on the first line
+}
+
+/// The numeric value of attribute `name` in the first tag at or after `from`.
+double attribute(const std::string& svg, std::size_t from, const std::string& name) {
+  const std::size_t at = svg.find(" " + name + "=\"", from);
+  EXPECT_NE(at, std::string::npos) << name;
+  return std::stod(svg.substr(at + name.size() + 3));
+}
+
+/// The subtitle's lines: the 13px text elements, their tags removed.
+std::vector<std::string> subtitle_lines(const std::string& svg) {
+  std::vector<std::string> out;
+  for (std::size_t pos = svg.find("font-size=\"13\">"); pos != std::string::npos; pos = svg.find("font-size=\"13\">", pos + 1)) {
+    const std::size_t end = svg.find("</text>", pos);
+    std::string text;
+    bool tag = false;
+    for (std::size_t k = svg.find('>', pos) + 1; k < end; ++k) {
+      if (svg[k] == '<') tag = true;
+      if (!tag) text += svg[k];
+      if (svg[k] == '>') tag = false;
+    }
+    out.push_back(text);
+  }
+  return out;
+}
+
+TEST(Gantt, ALongMethodTextWrapsToTheChartWidth) {
+  const model::Instance in = relay_instance();
+  model::Allocation a = relay_valid();
+  std::string method = "by hand:";
+  for (int k = 0; k < 40; ++k) method += " step" + std::to_string(k);
+  method += " " + std::string(300, 'x');  // one word wider than the chart
+  a.method = method;
+  const std::string svg = render_gantt_svg(in, a, check_allocation(in, a));
+  const double width = attribute(svg, 0, "width");
+  const std::vector<std::string> lines = subtitle_lines(svg);
+  ASSERT_GE(lines.size(), 3U) << svg.substr(0, 2000);
+  std::string joined;
+  for (const std::string& line : lines) {
+    EXPECT_LE(16 + 7.2 * static_cast<double>(line.size()), width) << line;  // kMargin + the 13px characters
+    joined += line;
+  }
+  EXPECT_THAT(joined, HasSubstr("step39"));
+  EXPECT_EQ(count(joined, "x"), 300U);
+  // The rows start below the last line.
+  const double last_line_y = attribute(svg, svg.rfind("<text", svg.rfind("font-size=\"13\"")), "y");
+  const std::size_t first_row = svg.find(">T (AND)</text>");
+  EXPECT_GT(attribute(svg, svg.rfind("<text", first_row), "y"), last_line_y + 10);
+}
+
+TEST(Gantt, TheSubtitleNamesTheMethodOnce) {
+  // The bundled allocations say "by hand"; the subtitle once read "by by hand".
+  const model::Instance in = relay_instance();
+  model::Allocation a = relay_valid();
+  a.method = "by hand";
+  const std::string svg = render_gantt_svg(in, a, check_allocation(in, a));
+  EXPECT_THAT(svg, HasSubstr(" · method: by hand</text>"));
+  EXPECT_THAT(svg, Not(HasSubstr("by by")));
+  a.method = "coba";
+  EXPECT_THAT(render_gantt_svg(in, a, check_allocation(in, a)), HasSubstr(" · method: coba</text>"));
+  a.method.clear();
+  EXPECT_THAT(render_gantt_svg(in, a, check_allocation(in, a)), Not(HasSubstr("method")));
+}
+
+TEST(Gantt, AnEarlyStartMarksTheEarliestAllowedStartOnTheBar) {
+  const model::Instance in = relay_instance();
+  model::Allocation a = relay_valid();
+  award(a, "D").start = 24;  // r3's bid on D starts at 25 at the earliest
+  const Report r = check_allocation(in, a);
+  ASSERT_FALSE(r.violations.empty());
+  ASSERT_EQ(r.violations[0].rule, "early-start");
+  EXPECT_EQ(r.violations[0].points, std::vector<double>{25.0});
+  const std::string svg = render_gantt_svg(in, a, r);
+  const std::size_t tick = svg.find("<g class=\"earliest-start\">");
+  ASSERT_NE(tick, std::string::npos);
+  EXPECT_THAT(svg, HasSubstr("<title>D: earliest start 25 (1. early-start)</title>"));
+  // On D's bar: right of its start (24), a vertical line spanning the bar.
+  const std::size_t label = svg.find(">D</text>");
+  const std::size_t bar = svg.rfind("<rect", label);
+  const double bar_x = attribute(svg, bar, "x"), bar_y = attribute(svg, bar, "y");
+  const std::size_t line = svg.find("<line", tick);
+  const double x1 = attribute(svg, line, "x1"), x2 = attribute(svg, line, "x2");
+  EXPECT_EQ(x1, x2);
+  EXPECT_GT(x1, bar_x);
+  EXPECT_LT(attribute(svg, line, "y1"), bar_y);
+  EXPECT_GT(attribute(svg, line, "y2"), bar_y + 16);
+  // Without the violation there is no tick.
+  EXPECT_THAT(render_gantt_svg(in, relay_valid(), check_allocation(in, relay_valid())), Not(HasSubstr("earliest-start")));
 }
 
 }  // namespace

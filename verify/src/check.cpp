@@ -451,7 +451,7 @@ class Checker {
         add(rule::kEarlyStart, {a.node}, robots_of(a),
             fmt::format("{} starts at {}, before its {}'s earliest start {}", award_text(static_cast<int>(k)),
                         num(a.start), what, num(r.earliest_start)),
-            fmt::format("start {} at {} or later", a.node, num(r.earliest_start)))
+            fmt::format("start {} at {} or later", a.node, num(r.earliest_start)), {r.earliest_start})
             .awards = {static_cast<int>(k)};
       }
       if (a.cost && compare(*a.cost, r.cost, eps_) != 0) {

@@ -18,7 +18,9 @@ using model::WinnerKind;
 
 // Layout, in SVG user units (pixels).
 constexpr double kMargin = 16;
-constexpr double kTitleHeight = 58;
+constexpr double kTitleHeight = 58;  // the name and one line of subtitle
+constexpr double kSubtitleLineHeight = 17;
+constexpr double kSubtitleCharWidth = 7.2;  // of the 13px subtitle
 constexpr double kSectionHeight = 22;
 constexpr double kRowHeight = 44;
 constexpr double kBarHeight = 16;
@@ -62,18 +64,26 @@ std::string number_list(const std::vector<int>& numbers) {
   return out;
 }
 
-/// Greedy word wrap to lines of at most `width` characters (a longer word gets a line of its own).
+/// Greedy word wrap to lines of at most `width` characters (bytes; a word
+/// longer than that is cut into lines of `width`, so nothing runs off).
 std::vector<std::string> wrap(const std::string& text, std::size_t width) {
+  width = std::max<std::size_t>(width, 1);
   std::vector<std::string> lines;
   std::string line;
   std::size_t pos = 0;
   while (pos < text.size()) {
     const std::size_t space = text.find(' ', pos);
-    const std::string word = text.substr(pos, space == std::string::npos ? std::string::npos : space - pos);
+    std::string word = text.substr(pos, space == std::string::npos ? std::string::npos : space - pos);
     pos = space == std::string::npos ? text.size() : space + 1;
     if (!line.empty() && line.size() + 1 + word.size() > width) {
       lines.push_back(line);
       line.clear();
+    }
+    while (word.size() > width) {  // then line is empty
+      std::size_t cut = width;
+      while (cut > 1 && (static_cast<unsigned char>(word[cut]) & 0xC0U) == 0x80U) --cut;  // not inside a UTF-8 character
+      lines.push_back(word.substr(0, cut));
+      word.erase(0, cut);
     }
     line += (line.empty() ? "" : " ") + word;
   }
@@ -164,6 +174,8 @@ class Chart {
   Scale scale_;
   double rows_top_ = 0, rows_bottom_ = 0, legend_top_ = 0, width_ = 0, height_ = 0;
   std::vector<std::string> legend_lines_;
+  std::vector<std::string> subtitle_lines_;  ///< the verdict, cost, awards and method, wrapped to the chart's width
+  double title_height_ = kTitleHeight;
   std::vector<PointMark> points_;
   std::string body_;
 
@@ -320,7 +332,8 @@ class Chart {
     place_points();
     int point_lines = 0;
     for (const PointMark& m : points_) point_lines = std::max(point_lines, m.line + 1);
-    double y = kTitleHeight + kPointLabelHeight * point_lines;
+    layout_subtitle();
+    double y = title_height_ + kPointLabelHeight * point_lines;
     rows_top_ = y;
     for (Row& r : rows_) {
       r.top = y;
@@ -409,22 +422,44 @@ class Chart {
     return fmt::format("{}: t={}", number_list(m.violations), num(m.time));
   }
 
+  std::string verdict() const {
+    return report_.valid() ? "VALID"
+                           : fmt::format("INVALID: {} violation{}", report_.violations.size(), report_.violations.size() == 1 ? "" : "s");
+  }
+
+  /// "VALID · total cost 50 · 4 awards · method: by hand", wrapped to the
+  /// chart's width (the method is free text, however long); the title grows
+  /// by a line for each line past the first.
+  void layout_subtitle() {
+    std::string cost = report_.computed_total_cost ? fmt::format("total cost {}", num(*report_.computed_total_cost))
+                                                   : std::string("total cost unknown (some award has no winning bid)");
+    if (alloc_.total_cost) cost += fmt::format(" (reported {})", num(*alloc_.total_cost));
+    // "method:", not "by": the bundled allocations say "by hand".
+    const std::string method = alloc_.method.empty() ? std::string() : " · method: " + alloc_.method;
+    const std::string text =
+        fmt::format("{} · {} · {} award{}{}", verdict(), cost, alloc_.awards.size(), alloc_.awards.size() == 1 ? "" : "s", method);
+    const auto chars = static_cast<std::size_t>((width_ - 2 * kMargin) / kSubtitleCharWidth);
+    subtitle_lines_ = wrap(text, chars);
+    title_height_ = kTitleHeight + kSubtitleLineHeight * static_cast<double>(std::max<std::size_t>(subtitle_lines_.size(), 1) - 1);
+  }
+
   void draw_title() {
     const std::string name = in_.name.empty() ? std::string("(unnamed instance)") : in_.name;
     body_ += fmt::format("<text x=\"{}\" y=\"24\" font-size=\"17\" font-weight=\"bold\">{}</text>\n", px(kMargin),
                          esc(name));
-    const std::string verdict = report_.valid() ? "VALID"
-                                                : fmt::format("INVALID: {} violation{}", report_.violations.size(),
-                                                              report_.violations.size() == 1 ? "" : "s");
-    std::string cost = report_.computed_total_cost ? fmt::format("total cost {}", num(*report_.computed_total_cost))
-                                                   : std::string("total cost unknown (some award has no winning bid)");
-    if (alloc_.total_cost) cost += fmt::format(" (reported {})", num(*alloc_.total_cost));
-    const std::string method = alloc_.method.empty() ? std::string() : " · by " + alloc_.method;
-    body_ += fmt::format(
-        "<text x=\"{}\" y=\"44\" font-size=\"13\"><tspan font-weight=\"bold\" fill=\"{}\">{}</tspan> · {} · {} "
-        "award{}{}</text>\n",
-        px(kMargin), report_.valid() ? "#2ca02c" : kRed, esc(verdict), esc(cost), alloc_.awards.size(),
-        alloc_.awards.size() == 1 ? "" : "s", esc(method));
+    // The verdict starts the first line (wrap() keeps it whole: it has no space
+    // that a first line of this width would break at), bold in its colour.
+    const std::string head = verdict();
+    for (std::size_t l = 0; l < subtitle_lines_.size(); ++l) {
+      const std::string& line = subtitle_lines_[l];
+      const double y = 44 + kSubtitleLineHeight * static_cast<double>(l);
+      if (l == 0 && line.rfind(head, 0) == 0) {
+        body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"13\"><tspan font-weight=\"bold\" fill=\"{}\">{}</tspan>{}</text>\n",
+                             px(kMargin), px(y), report_.valid() ? "#2ca02c" : kRed, esc(head), esc(line.substr(head.size())));
+      } else {
+        body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"13\">{}</text>\n", px(kMargin), px(y), esc(line));
+      }
+    }
   }
 
   void draw_rows() {
@@ -487,7 +522,7 @@ class Chart {
   void draw_points() {
     for (const PointMark& m : points_) {
       const double x = scale_.x(m.time);
-      const double label_y = kTitleHeight + kPointLabelHeight * (m.line + 1) - 3;
+      const double label_y = title_height_ + kPointLabelHeight * (m.line + 1) - 3;
       body_ += fmt::format(
           "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"{3}\" stroke-width=\"1.2\" "
           "stroke-dasharray=\"5,3\"/>\n",
@@ -526,12 +561,28 @@ class Chart {
       }
       body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"9\" fill=\"#555\">{}–{}</text>\n", px(x0),
                            px(top + kBarHeight + 10), esc(num(b.start)), esc(num(b.end)));
+      draw_earliest_starts(b, top);
       if (bad) {
         const std::string list = number_list(b.violations);
         body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" font-weight=\"bold\" fill=\"{}\">⚠{}</text>\n",
                              px(x0 + w + 4), px(top + kBarHeight - 4), kRed, esc(list));
       }
       body_ += "</g>\n";
+    }
+  }
+
+  /// An early start: a red tick across the bar at the earliest start its
+  /// bid or reserve allows (the violation's time point), labelled below it.
+  void draw_earliest_starts(const Bar& b, double top) {
+    for (const int k : b.violations) {
+      const Violation& v = report_.violations[static_cast<std::size_t>(k - 1)];
+      if (v.rule != rule::kEarlyStart || v.points.empty()) continue;
+      const double x = scale_.x(v.points.front());
+      body_ += fmt::format(
+          "<g class=\"earliest-start\"><title>{}</title><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" "
+          "stroke-width=\"2.5\"/><path d=\"M {} {} l -4 -5 l 8 0 z\" fill=\"{}\"/></g>\n",
+          esc(fmt::format("{}: earliest start {} ({}. {})", b.node, num(v.points.front()), k, v.rule)), px(x), px(top - 4), px(x),
+          px(top + kBarHeight + 4), kRed, px(x), px(top - 4), kRed);
     }
   }
 

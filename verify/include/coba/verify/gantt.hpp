@@ -2,7 +2,9 @@
 // (`coba gantt`): one lane per executing robot, one for the auctioneer's
 // reserve awards, the nodes above the cut as rows of their own; node windows
 // shaded behind the bars; violations in red on the bars, connectors and time
-// points they involve, and listed in full under the chart.
+// points they involve (an early start: a tick on its bar at the earliest start
+// allowed), and listed in full under the chart. The subtitle (verdict, cost,
+// awards, the allocation's method) and the list wrap to the chart's width.
 #pragma once
 
 #include <string>
