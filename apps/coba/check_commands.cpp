@@ -107,11 +107,12 @@ int run_check(const CheckOptions& opt) {
   if (opt.json) {
     std::cout << report.dump(2) << '\n';
   } else {
-    fmt::print("{}: valid instance: {} robots, {} types, {} sub-networks, {} nodes ({} OR), {} bids ({} indirect, {} "
-               "dropped before clearing){}, {} reserves\n",
-               opt.instance, inst.robots.size(), inst.types.size(), inst.subnetworks.size(), inst.tree.nodes.size(),
-               or_nodes, inst.bids.size(), indirect, dropped, loaded.bids_from_model ? " from the cost model" : "",
-               inst.auction.reserves.size());
+    // "1 type", "2 types".
+    const auto count = [](std::size_t n, const char* noun) { return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s"); };
+    fmt::print("{}: valid instance: {}, {}, {}, {} ({} OR), {} ({} indirect, {} dropped before clearing){}, {}\n", opt.instance,
+               count(inst.robots.size(), "robot"), count(inst.types.size(), "type"), count(inst.subnetworks.size(), "sub-network"),
+               count(inst.tree.nodes.size(), "node"), or_nodes, count(inst.bids.size(), "bid"), indirect, dropped,
+               loaded.bids_from_model ? " from the cost model" : "", count(inst.auction.reserves.size(), "reserve"));
     switch (tree.status) {
       case temporal::SolveStatus::Consistent: {
         std::string choice;

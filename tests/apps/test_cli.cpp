@@ -184,4 +184,22 @@ TEST(Cli, GenIsDeterministicAndReadable) {
   EXPECT_EQ(run("temporal gen --model nope").code, 2);
 }
 
+TEST(CheckCli, CountsAreSingularForOne) {
+  // Once "1 types, 1 sub-networks".
+  const std::string one = write("one-of-each.json", R"({"format": "coba-instance 1",
+  "types": [{"id": "T"}], "subnetworks": ["N1"],
+  "robots": [{"id": "a0", "type": "T", "subnetwork": "N1"}],
+  "tree": {"root": "L", "nodes": [{"id": "L", "kind": "LEAF", "location": [0, 0], "capable": ["T"], "duration": 5}]},
+  "bids": [],
+  "auction": {"auctioneer": "a0", "reserve": [{"node": "L", "cost": 2, "duration": 5}]}})");
+  const CommandRun r = run("check " + one);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(one + ": valid instance: 1 robot, 1 type, 1 sub-network, 1 node (0 OR), 0 bids (0 indirect, 0 dropped "
+                          "before clearing), 1 reserve\n"),
+            std::string::npos)
+      << r.output;
+  const CommandRun fig3 = run("check " + std::string(COBA_SOURCE_DIR) + "/data/examples/fig3/instance.json");
+  EXPECT_NE(fig3.output.find(": valid instance: 6 robots, 3 types, 2 sub-networks, "), std::string::npos) << fig3.output;
+}
+
 }  // namespace
