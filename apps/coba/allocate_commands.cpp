@@ -1,5 +1,6 @@
 // coba allocate INSTANCE --method M: one auction round cleared by a heuristic
 // (CoBA or a baseline, docs/baselines.md) or by the exact branch-and-bound.
+#include <algorithm>
 #include <fmt/format.h>
 #include <iostream>
 #include <memory>
@@ -91,7 +92,14 @@ int run_allocate(const AllocateCommandOptions& opt) {
         fmt::print("  {} -> {} at {} (cost {})\n", a.node, who, a.start, a.cost.value_or(0.0));
       }
     } else {
-      fmt::print("{}: {} found no allocation ({}): {}\n", opt.instance, spec.name, run.reason, run.explanation);
+      // The reason once: most explanations start with it in words ("candidate absent (...): ...").
+      std::string words = run.reason;
+      std::replace(words.begin(), words.end(), '-', ' ');
+      if (run.explanation.rfind(words, 0) == 0) {
+        fmt::print("{}: {} found no allocation: {}\n", opt.instance, spec.name, run.explanation);
+      } else {
+        fmt::print("{}: {} found no allocation ({}): {}\n", opt.instance, spec.name, run.reason, run.explanation);
+      }
     }
     if (opt.stats) {
       bool timed = false;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 #include <sys/wait.h>
 
 #include "coba/gap_study.hpp"
@@ -101,6 +102,19 @@ TEST(AllocateCli, NoAllocationExitsOneAndWritesNothing) {
   const CommandRun js = run("allocate " + source("tests/regress/solver/candidate-absent.json") + " --method cobos --json");
   EXPECT_EQ(js.code, 1);
   EXPECT_NE(js.output.find("\"reason\": \"candidate-absent\""), std::string::npos) << js.output;
+}
+
+TEST(AllocateCli, TheReasonForNoAllocationIsSaidOnce) {
+  // Once "found no allocation (candidate-absent): candidate absent (…)".
+  const std::string instance = source("tests/regress/solver/candidate-absent.json");
+  for (const char* method : {"greedy", "traderbots", "cobos", "coba", "exact"}) {
+    const CommandRun r = run("allocate " + instance + " --method " + method);
+    EXPECT_EQ(r.code, 1) << method << "\n" << r.output;
+    const std::string said = r.output.substr(std::min(r.output.size(), instance.size()));  // the file's name says it too
+    EXPECT_EQ(said.rfind(std::string(": ") + method + " found no allocation: candidate absent", 0), 0U) << r.output;
+    EXPECT_EQ(said.find("candidate-absent"), std::string::npos) << r.output;
+    EXPECT_EQ(said.find("candidate absent", said.find("candidate absent") + 1), std::string::npos) << r.output;
+  }
 }
 
 TEST(AllocateCli, BadInputNamesTheFileAndExitsTwo) {
