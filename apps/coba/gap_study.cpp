@@ -156,12 +156,14 @@ double nice_ceiling(double x) {
 }  // namespace
 
 void write_table(std::ostream& out, const std::vector<MethodSummary>& summaries) {
-  out << fmt::format("{:<11} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>9} {:>9} {:>18} {:>8} {:>7}\n", "method",
-                     "alloc", "gap mean", "median", "p90", "p99", "max", "ties", "ms median", "ms mean",
-                     "fail ca/rc/t/lim", "rescued", "invalid");
+  // Every header one token (no spaces), so that `column -t` or a spreadsheet
+  // reads the table as it is aligned.
+  out << fmt::format("{:<11} {:>8} {:>8} {:>10} {:>8} {:>8} {:>8} {:>7} {:>9} {:>9} {:>18} {:>8} {:>7}\n", "method",
+                     "alloc", "gap_mean", "gap_median", "gap_p90", "gap_p99", "gap_max", "ties", "ms_median", "ms_mean",
+                     "fail_ca/rc/t/lim", "rescued", "invalid");
   for (const MethodSummary& s : summaries) {
     const std::vector<double>& g = s.gaps;
-    out << fmt::format("{:<11} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>9.3f} {:>9.3f} {:>18} {:>8} {:>7}\n", s.method,
+    out << fmt::format("{:<11} {:>8} {:>8} {:>10} {:>8} {:>8} {:>8} {:>7} {:>9.3f} {:>9.3f} {:>18} {:>8} {:>7}\n", s.method,
                        percent(s.allocated_with_optimum, s.with_optimum), gap_percent(g, mean(g)),
                        gap_percent(g, quantile(g, 0.5)), gap_percent(g, quantile(g, 0.9)), gap_percent(g, quantile(g, 0.99)),
                        gap_percent(g, g.empty() ? 0.0 : g.back()), percent(s.ties, s.with_optimum),

@@ -171,6 +171,28 @@ TEST(GapCli, MethodsAndProgressAndBadOptions) {
   EXPECT_EQ(run("gap --count 0").code, 2);
 }
 
+TEST(GapCli, TableHeadersAreOneTokenEach) {
+  // So that `column -t` or a spreadsheet splits the table as it is aligned.
+  const CommandRun r = run("gap --count 2 --seed 3 --robots 4 --max-nodes 10 --methods greedy");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream in(r.output);
+  std::string title, header, row;
+  std::getline(in, title);
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(header.rfind("method ", 0), 0U) << r.output;
+  const auto tokens = [](const std::string& line) {
+    std::istringstream words(line);
+    std::vector<std::string> out;
+    for (std::string w; words >> w;) out.push_back(w);
+    return out;
+  };
+  const std::vector<std::string> names = tokens(header);
+  EXPECT_EQ(names, (std::vector<std::string>{"method", "alloc", "gap_mean", "gap_median", "gap_p90", "gap_p99", "gap_max", "ties",
+                                             "ms_median", "ms_mean", "fail_ca/rc/t/lim", "rescued", "invalid"}));
+  EXPECT_EQ(tokens(row).size(), names.size()) << row;
+}
+
 TEST(GapStudy, QuantilesByNearestRank) {
   const std::vector<double> v{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   EXPECT_EQ(coba::apps::quantile(v, 0.5), 5);
