@@ -1,6 +1,7 @@
 #include "coba/app.hpp"
 
 #include <exception>
+#include <new>
 #include <iostream>
 #include <string>
 
@@ -23,6 +24,13 @@ int run_app(CLI::App& app, int argc, char** argv, const int& exit_code) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // What the documented limits let through can still exceed this machine's memory.
+    const auto chosen = app.get_subcommands();
+    const std::string name = chosen.empty() ? std::string("coba") : "coba " + chosen.front()->get_name();
+    std::cerr << name << ": too large: the input needs more memory than this machine has; make it smaller than the limits of `"
+              << name << " --help` and its docs\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "coba: internal error: " << e.what() << '\n';
     return kExitInternal;

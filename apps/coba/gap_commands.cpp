@@ -180,8 +180,8 @@ void add_gap_commands(CLI::App& app, int& exit_code) {
              "done, 1 some allocation failed verification or beat the optimum (shrunk instances under --regress-dir), "
              "2 bad input");
   add_generate_options(*cmd, opt->generate);
-  cmd->add_option("--count", opt->count, "Number of instances (instance k uses seed + k)")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--count", opt->count, fmt::format("Number of instances, at most {} (instance k uses seed + k)", kMaxGapCount))
+      ->check(CLI::Range(1, kMaxGapCount))
       ->capture_default_str();
   cmd->add_option("--methods", opt->methods, "Comma-separated heuristics (the exact solver always runs)")->capture_default_str();
   cmd->add_option("--csv", opt->csv, "Write one row per instance and method");

@@ -18,6 +18,10 @@
 
 namespace coba::apps {
 
+/// The most instances of one study (docs/gap-study.md "Limits"): every row
+/// of the study, allocations included, is kept until the table is printed.
+inline constexpr int kMaxGapCount = 100000;
+
 /// A method by name: a heuristic, or the exact solver when `heuristic` is empty.
 struct MethodSpec {
   std::string name;

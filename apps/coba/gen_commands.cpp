@@ -55,13 +55,13 @@ int run_gen(const GenCommandOptions& opt) {
 /// The generator's options, shared by every command that generates instances.
 void add_generate_options(CLI::App& cmd, model::GenerateOptions& g) {
   cmd.add_option("--seed", g.seed, "Seed (instance k of --count uses seed + k)")->capture_default_str();
-  cmd.add_option("--robots", g.robots, "Robots (the first, a0, is the auctioneer)")->capture_default_str();
-  cmd.add_option("--types", g.types, "Robot types")->capture_default_str();
+  cmd.add_option("--robots", g.robots, fmt::format("Robots (the first, a0, is the auctioneer), at most {}", model::kMaxGeneratedRobots))->capture_default_str();
+  cmd.add_option("--types", g.types, fmt::format("Robot types, at most {}", model::kMaxGeneratedTypes))->capture_default_str();
   cmd.add_option("--subnetworks", g.subnetworks, "Sub-networks (the auctioneer is in N1)")->capture_default_str();
-  cmd.add_option("--depth", g.depth, "Tree depth")->capture_default_str();
+  cmd.add_option("--depth", g.depth, fmt::format("Tree depth, at most {}", model::kMaxGeneratedDepth))->capture_default_str();
   cmd.add_option("--min-branching", g.min_branching, "Fewest children of an inner node")->capture_default_str();
-  cmd.add_option("--max-branching", g.max_branching, "Most children of an inner node")->capture_default_str();
-  cmd.add_option("--max-nodes", g.max_nodes, "Most tree nodes")->capture_default_str();
+  cmd.add_option("--max-branching", g.max_branching, fmt::format("Most children of an inner node, at most {}", model::kMaxGeneratedBranching))->capture_default_str();
+  cmd.add_option("--max-nodes", g.max_nodes, fmt::format("Most tree nodes, at most {}", model::kMaxGeneratedNodes))->capture_default_str();
   cmd.add_option("--or-share", g.or_share, "Share of inner nodes that are OR")->capture_default_str();
   cmd.add_option("--constraint-density", g.constraint_density, "Share of AND sibling pairs constrained")->capture_default_str();
   cmd.add_option("--tightness", g.tightness, "Share of the non-planted basic relations a set excludes")->capture_default_str();

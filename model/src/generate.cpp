@@ -243,12 +243,22 @@ class Generator {
 
 std::string check_options(const GenerateOptions& o) {
   const auto share = [](double v) { return v >= 0.0 && v <= 1.0; };
-  if (o.robots < 1) return "robots must be >= 1";
-  if (o.types < 1) return "types must be >= 1";
+  // Sizes first, each against its limit, before anything is allocated.
+  const auto size = [](const char* name, int value, int lo, int hi) -> std::string {
+    if (value >= lo && value <= hi) return {};
+    return fmt::format("{} must be in [{}, {}]{}, found {}", name, lo, hi, value > hi ? " (the generator's limit)" : "", value);
+  };
+  for (const std::string& bad : {size("robots", o.robots, 1, kMaxGeneratedRobots), size("types", o.types, 1, kMaxGeneratedTypes),
+                                 size("depth", o.depth, 0, kMaxGeneratedDepth), size("max nodes", o.max_nodes, 1, kMaxGeneratedNodes),
+                                 size("max branching", o.max_branching, 1, kMaxGeneratedBranching)}) {
+    if (!bad.empty()) return bad;
+  }
+  if (std::int64_t{o.robots} * o.max_nodes > kMaxGeneratedRobotsTimesNodes) {
+    return fmt::format("robots × max nodes must be at most {} (the generator's limit), found {} × {}", kMaxGeneratedRobotsTimesNodes, o.robots,
+                       o.max_nodes);
+  }
   if (o.subnetworks < 1 || o.subnetworks > o.robots) return "subnetworks must be in [1, robots]";
-  if (o.depth < 0) return "depth must be >= 0";
   if (o.min_branching < 1 || o.max_branching < o.min_branching) return "need 1 <= min branching <= max branching";
-  if (o.max_nodes < 1) return "max nodes must be >= 1";
   for (const double v : {o.or_share, o.constraint_density, o.tightness, o.point_constraint_share, o.window_share,
                          o.acquaintance_density, o.bid_density, o.absent_share, o.indirect_share, o.inner_bid_share,
                          o.reserve_share, o.cost_noise}) {

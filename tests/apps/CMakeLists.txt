@@ -15,3 +15,5 @@ target_compile_definitions(test_dispatch PRIVATE COBA_EXE="$<TARGET_FILE:coba>" 
   COBA_FULL_EXE_NAME="$<TARGET_FILE_NAME:coba-full>"
   COBA_LIBEXEC_FROM_BINDIR="$<TARGET_PROPERTY:coba,COBA_LIBEXEC_FROM_BINDIR>")
 add_dependencies(test_dispatch coba)
+# run_app itself: exceptions that escape a command, as exit codes.
+coba_test(test_app SOURCES test_app.cpp DEPS coba_light_commands)

@@ -171,6 +171,21 @@ TEST(GapCli, MethodsAndProgressAndBadOptions) {
   EXPECT_EQ(run("gap --count 0").code, 2);
 }
 
+TEST(GapCli, SizesBeyondTheLimitsAreRefusedBeforeAllocating) {
+  // `--robots 1000000` once ended in std::bad_alloc, exit 4.
+  const CommandRun robots = run("gap --count 1 --robots 1000000");
+  EXPECT_EQ(robots.code, 2) << robots.output;
+  EXPECT_EQ(robots.output, "coba gap: robots must be in [1, 1000] (the generator's limit), found 1000000\n");
+  const CommandRun nodes = run("gen --max-nodes 100000");
+  EXPECT_EQ(nodes.code, 2) << nodes.output;
+  EXPECT_EQ(nodes.output, "coba gen: max nodes must be in [1, 10000] (the generator's limit), found 100000\n");
+  const CommandRun count = run("gap --count 100001");
+  EXPECT_EQ(count.code, 2);
+  EXPECT_NE(count.output.find("--count"), std::string::npos) << count.output;
+  const CommandRun help = run("gap --help");
+  EXPECT_NE(help.output.find("at most 1000"), std::string::npos) << help.output;
+}
+
 TEST(GapCli, TableHeadersAreOneTokenEach) {
   // So that `column -t` or a spreadsheet splits the table as it is aligned.
   const CommandRun r = run("gap --count 2 --seed 3 --robots 4 --max-nodes 10 --methods greedy");

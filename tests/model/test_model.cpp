@@ -404,5 +404,42 @@ TEST(Generate, DefaultsAreSmall) {
   EXPECT_TRUE(validate(inst).empty());
 }
 
+TEST(Generate, SizesBeyondTheLimitsAreRefusedBeforeAllocating) {
+  // `coba gap --robots 1000000` once ended in std::bad_alloc (the acquaintance matrix).
+  GenerateOptions o;
+  o.robots = 1000000;
+  EXPECT_EQ(check_options(o), "robots must be in [1, 1000] (the generator's limit), found 1000000");
+  o = {};
+  o.types = kMaxGeneratedTypes + 1;
+  EXPECT_EQ(check_options(o), "types must be in [1, 1000] (the generator's limit), found 1001");
+  o = {};
+  o.max_nodes = 20000;
+  EXPECT_EQ(check_options(o), "max nodes must be in [1, 10000] (the generator's limit), found 20000");
+  o = {};
+  o.depth = 1000;
+  EXPECT_EQ(check_options(o), "depth must be in [0, 100] (the generator's limit), found 1000");
+  o = {};
+  o.max_branching = 2000000000;
+  EXPECT_EQ(check_options(o), "max branching must be in [1, 100] (the generator's limit), found 2000000000");
+  o = {};
+  o.robots = 1000;
+  o.max_nodes = 101;
+  EXPECT_EQ(check_options(o), "robots × max nodes must be at most 100000 (the generator's limit), found 1000 × 101");
+  o = {};
+  o.robots = 0;
+  EXPECT_EQ(check_options(o), "robots must be in [1, 1000], found 0");
+  // At the limits it is accepted.
+  o = {};
+  o.robots = kMaxGeneratedRobots;
+  o.types = kMaxGeneratedTypes;
+  o.max_nodes = 100;
+  o.depth = kMaxGeneratedDepth;
+  o.max_branching = kMaxGeneratedBranching;
+  EXPECT_EQ(check_options(o), "");
+  o.robots = 10;
+  o.max_nodes = kMaxGeneratedNodes;
+  EXPECT_EQ(check_options(o), "");
+}
+
 }  // namespace
 }  // namespace coba::model

@@ -18,9 +18,24 @@
 
 namespace coba::model {
 
-/// Invariants: robots >= 1, types >= 1, subnetworks in [1, robots], depth >= 0,
-/// 1 <= min_branching <= max_branching, every share/density in [0, 1],
-/// max_nodes >= 1, arena > 0, horizon > 0.
+/// The sizes check_options() accepts (docs/gap-study.md "Limits"): an
+/// instance's bids grow with robots × leaves and its acquaintance matrix
+/// with robots², so larger ones would not fit in memory, let alone solve.
+inline constexpr int kMaxGeneratedRobots = 1000;
+inline constexpr int kMaxGeneratedTypes = 1000;
+inline constexpr int kMaxGeneratedNodes = 10000;  ///< max_nodes; also bounds depth and branching in effect
+inline constexpr int kMaxGeneratedDepth = 100;
+inline constexpr int kMaxGeneratedBranching = 100;  ///< an AND node's sibling constraints grow with its children²
+/// robots × max_nodes: the bids, and the time to draw them (1000 × 100 or
+/// 10 × 10000 take a few seconds and under 300 MB).
+inline constexpr std::int64_t kMaxGeneratedRobotsTimesNodes = 100000;
+
+/// Invariants: robots in [1, kMaxGeneratedRobots], types in [1,
+/// kMaxGeneratedTypes], subnetworks in [1, robots], depth in [0,
+/// kMaxGeneratedDepth], 1 <= min_branching <= max_branching <=
+/// kMaxGeneratedBranching, every share/density in [0, 1], max_nodes in [1,
+/// kMaxGeneratedNodes], robots × max_nodes <= kMaxGeneratedRobotsTimesNodes,
+/// arena > 0, horizon > 0.
 struct GenerateOptions {
   std::uint64_t seed = 1;
   int robots = 5;
