@@ -1,5 +1,6 @@
 // coba allocate INSTANCE --method M: one auction round cleared by a heuristic
 // (CoBA or a baseline, docs/baselines.md) or by the exact branch-and-bound.
+#include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
@@ -104,7 +105,15 @@ int run_allocate(const AllocateCommandOptions& opt) {
         fmt::print(report_to, "  {} -> {} at {} (cost {})\n", a.node, who, io::human_number(a.start), io::human_number(a.cost.value_or(0.0)));
       }
     } else {
-      fmt::print(report_to, "{}: {} found no allocation ({}): {}\n", io::source_name(opt.instance), spec.name, run.reason, run.explanation);
+      // The reason once: most explanations start with it in words ("candidate absent (...): ...").
+      std::string words = run.reason;
+      std::replace(words.begin(), words.end(), '-', ' ');
+      if (run.explanation.rfind(words, 0) == 0) {
+        fmt::print(report_to, "{}: {} found no allocation: {}\n", io::source_name(opt.instance), spec.name, run.explanation);
+      } else {
+        fmt::print(report_to, "{}: {} found no allocation ({}): {}\n", io::source_name(opt.instance), spec.name, run.reason,
+                   run.explanation);
+      }
     }
     if (opt.stats) {
       bool timed = false;

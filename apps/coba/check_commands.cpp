@@ -7,6 +7,7 @@
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
 #include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
 #include "coba/options.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/model/load.hpp"
@@ -98,11 +99,14 @@ int run_check(const CheckOptions& opt) {
   if (opt.json) {
     std::cout << report.dump(2) << '\n';
   } else {
-    fmt::print("{}: valid instance: {} robots, {} types, {} sub-networks, {} nodes ({} OR), {} bids ({} indirect, {} "
-               "dropped before clearing){}, {} reserves\n",
-               io::source_name(opt.instance), inst.robots.size(), inst.types.size(), inst.subnetworks.size(), inst.tree.nodes.size(),
-               or_nodes, inst.bids.size(), indirect, dropped, loaded.bids_from_model ? " from the cost model" : "",
-               inst.auction.reserves.size());
+    const auto count = [](std::size_t n, const char* noun) {
+      return io::count_of(static_cast<long long>(n), noun, std::string(noun) + "s");
+    };
+    fmt::print("{}: valid instance: {}, {}, {}, {} ({} OR), {} ({} indirect, {} dropped before clearing){}, {}\n",
+               io::source_name(opt.instance), count(inst.robots.size(), "robot"), count(inst.types.size(), "type"),
+               count(inst.subnetworks.size(), "sub-network"), count(inst.tree.nodes.size(), "node"), or_nodes,
+               count(inst.bids.size(), "bid"), indirect, dropped, loaded.bids_from_model ? " from the cost model" : "",
+               count(inst.auction.reserves.size(), "reserve"));
     switch (tree.status) {
       case temporal::SolveStatus::Consistent: {
         std::string choice;

@@ -19,3 +19,5 @@ add_dependencies(test_dispatch coba)
 coba_test(test_hostile_inputs SOURCES test_hostile_inputs.cpp)
 target_compile_definitions(test_hostile_inputs PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
 add_dependencies(test_hostile_inputs coba)
+# run_app itself: exceptions that escape a command, as exit codes.
+coba_test(test_app SOURCES test_app.cpp DEPS coba_light_commands)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 #include <sys/wait.h>
 
 #include "coba/gap_study.hpp"
@@ -103,6 +104,19 @@ TEST(AllocateCli, NoAllocationExitsOneAndWritesNothing) {
   EXPECT_NE(js.output.find("\"reason\": \"candidate-absent\""), std::string::npos) << js.output;
 }
 
+TEST(AllocateCli, TheReasonForNoAllocationIsSaidOnce) {
+  // Once "found no allocation (candidate-absent): candidate absent (…)".
+  const std::string instance = source("tests/regress/solver/candidate-absent.json");
+  for (const char* method : {"greedy", "traderbots", "cobos", "coba", "exact"}) {
+    const CommandRun r = run("allocate " + instance + " --method " + method);
+    EXPECT_EQ(r.code, 1) << method << "\n" << r.output;
+    const std::string said = r.output.substr(std::min(r.output.size(), instance.size()));  // the file's name says it too
+    EXPECT_EQ(said.rfind(std::string(": ") + method + " found no allocation: candidate absent", 0), 0U) << r.output;
+    EXPECT_EQ(said.find("candidate-absent"), std::string::npos) << r.output;
+    EXPECT_EQ(said.find("candidate absent", said.find("candidate absent") + 1), std::string::npos) << r.output;
+  }
+}
+
 TEST(AllocateCli, BadInputNamesTheFileAndExitsTwo) {
   const std::string bad = write("bad.json", "{\"format\": \"coba-instance 1\",\n  \"robots\": [,]}\n");
   const CommandRun r = run("allocate " + bad + " --method greedy");
@@ -155,6 +169,43 @@ TEST(GapCli, MethodsAndProgressAndBadOptions) {
   EXPECT_NE(bad.output.find("\"magic\""), std::string::npos) << bad.output;
   EXPECT_EQ(run("gap --count 3 --robots 0").code, 2);
   EXPECT_EQ(run("gap --count 0").code, 2);
+}
+
+TEST(GapCli, SizesBeyondTheLimitsAreRefusedBeforeAllocating) {
+  // `--robots 1000000` once ended in std::bad_alloc, exit 4.
+  const CommandRun robots = run("gap --count 1 --robots 1000000");
+  EXPECT_EQ(robots.code, 2) << robots.output;
+  EXPECT_EQ(robots.output, "coba gap: robots must be in [1, 1000] (the generator's limit), found 1000000\n");
+  const CommandRun nodes = run("gen --max-nodes 100000");
+  EXPECT_EQ(nodes.code, 2) << nodes.output;
+  EXPECT_EQ(nodes.output, "coba gen: max nodes must be in [1, 10000] (the generator's limit), found 100000\n");
+  const CommandRun count = run("gap --count 100001");
+  EXPECT_EQ(count.code, 2);
+  EXPECT_NE(count.output.find("--count"), std::string::npos) << count.output;
+  const CommandRun help = run("gap --help");
+  EXPECT_NE(help.output.find("at most 1000"), std::string::npos) << help.output;
+}
+
+TEST(GapCli, TableHeadersAreOneTokenEach) {
+  // So that `column -t` or a spreadsheet splits the table as it is aligned.
+  const CommandRun r = run("gap --count 2 --seed 3 --robots 4 --max-nodes 10 --methods greedy");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::istringstream in(r.output);
+  std::string title, header, row;
+  std::getline(in, title);
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(header.rfind("method ", 0), 0U) << r.output;
+  const auto tokens = [](const std::string& line) {
+    std::istringstream words(line);
+    std::vector<std::string> out;
+    for (std::string w; words >> w;) out.push_back(w);
+    return out;
+  };
+  const std::vector<std::string> names = tokens(header);
+  EXPECT_EQ(names, (std::vector<std::string>{"method", "alloc", "gap_mean", "gap_median", "gap_p90", "gap_p99", "gap_max", "ties",
+                                             "ms_median", "ms_mean", "fail_ca/rc/t/lim", "rescued", "invalid"}));
+  EXPECT_EQ(tokens(row).size(), names.size()) << row;
 }
 
 TEST(GapStudy, QuantilesByNearestRank) {
