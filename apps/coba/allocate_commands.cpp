@@ -118,10 +118,10 @@ int run_allocate(const AllocateCommandOptions& opt) {
     if (opt.stats) {
       bool timed = false;
       for (const heuristic::StatItem& s : run.stats) {
-        fmt::print(report_to, "{}: {}\n", s.name, s.value);
+        fmt::print(report_to, "{}: {}\n", s.name, io::human_number(s.value));
         timed |= s.name == "seconds";
       }
-      if (!timed) fmt::print(report_to, "seconds: {:.6f}\n", run.seconds);
+      if (!timed) fmt::print(report_to, "seconds: {}\n", io::human_number(run.seconds));
     }
   }
   if (run.allocated) return kExitOk;

@@ -129,8 +129,8 @@ int run_check(const CheckOptions& opt) {
         break;
     }
     if (opt.stats) {
-      fmt::print("choices: {}\nrefuted: {}\nsolves: {}\nseconds: {:.6f}\n", tree.stats.choices, tree.stats.refuted,
-                 tree.stats.solves, tree.stats.seconds);
+      fmt::print("choices: {}\nrefuted: {}\nsolves: {}\nseconds: {}\n", tree.stats.choices, tree.stats.refuted,
+                 tree.stats.solves, io::human_number(tree.stats.seconds));
     }
   }
   switch (tree.status) {

@@ -9,6 +9,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/io/number.hpp"
 #include "coba/options.hpp"
 #include "coba/temporal/generate.hpp"
 #include "coba/temporal/io.hpp"
@@ -216,10 +217,10 @@ int run_solve(const SolveCommandOptions& opt) {
     if (opt.stats) {
       fmt::print(std::cerr,
                  "nodes: {}\nbacktracks: {}\nrestarts: {}\nnogoods: {}\nnogood_prunings: {}\nsplit_edges: {}\nrealisation_attempts: {}\nbasic_splits: {}\n"
-                 "local_search_moves: {}\nfound_by_local_search: {}\ndecided_by_second_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {:.6f}\n",
+                 "local_search_moves: {}\nfound_by_local_search: {}\ndecided_by_second_search: {}\nedges_processed: {}\nrevisions: {}\nseconds: {}\n",
                  s.nodes, s.backtracks, s.restarts, s.nogoods, s.nogood_prunings, s.split_edges, s.realisation_attempts, s.basic_splits, s.local_search_moves,
                  s.found_by_local_search ? 1 : 0, s.decided_by_second_search ? 1 : 0, s.pc.edges_processed,
-                 s.pc.revisions, s.seconds);
+                 s.pc.revisions, io::human_number(s.seconds));
     }
     if (result.status == SolveStatus::Consistent) {
       if (opt.print_endpoints) {

@@ -1,4 +1,5 @@
 #include "coba/solver/branch_and_bound.hpp"
+#include "coba/io/number.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -392,9 +393,10 @@ std::string format_stats(const BranchAndBoundStats& s) {
   return fmt::format(
       "nodes: {}\nbound_prunes: {}\nconflict_prunes: {}\nrobot_prunes: {}\ntemporal_prunes: {}\n"
       "partial_temporal_prunes: {}\nschedules: {}\npartial_schedules: {}\nschedule_nodes: {}\nincumbents: {}\n"
-      "root_bound: {}\nseconds: {:.6f}\n",
+      "root_bound: {}\nseconds: {}\n",
       s.nodes, s.bound_prunes, s.conflict_prunes, s.robot_prunes, s.temporal_prunes, s.partial_temporal_prunes,
-      s.schedules, s.partial_schedules, s.schedule_nodes, s.incumbents, s.root_bound, s.seconds);
+      s.schedules, s.partial_schedules, s.schedule_nodes, s.incumbents, io::human_number(s.root_bound),
+      io::human_number(s.seconds));
 }
 
 ClearingResult solve_branch_and_bound(const IndexedInstance& ix, const ClearingOptions& options,

@@ -1,4 +1,5 @@
 #include "coba/solver/milp.hpp"
+#include "coba/io/number.hpp"
 
 #include <fmt/format.h>
 
@@ -40,11 +41,12 @@ std::string format_stats(const MilpStats& s) {
   return fmt::format(
       "variables: {}\nbinaries: {}\ncontinuous: {}\nconstraints: {}\nnonzeros: {}\nwitness_binaries: {}\n"
       "relation_binaries: {}\norder_binaries: {}\nhorizon: {}\nlargest_big_m: {}\ncbc_nodes: {}\ncbc_iterations: {}\n"
-      "cbc_solves: {}\ninfeasibility_checks: {}\ninfeasibility_overruled: {}\nschedule_gap: {}\ncbc_seconds: {:.6f}\n"
-      "seconds: {:.6f}\n",
+      "cbc_solves: {}\ninfeasibility_checks: {}\ninfeasibility_overruled: {}\nschedule_gap: {}\ncbc_seconds: {}\n"
+      "seconds: {}\n",
       s.variables, s.binaries, s.continuous, s.constraints, s.nonzeros, s.witness_binaries, s.relation_binaries,
-      s.order_binaries, s.horizon, s.largest_big_m, s.cbc_nodes, s.cbc_iterations, s.cbc_solves, s.infeasibility_checks,
-      s.infeasibility_overruled, s.schedule_gap, s.cbc_seconds, s.seconds);
+      s.order_binaries, io::human_number(s.horizon), io::human_number(s.largest_big_m), s.cbc_nodes, s.cbc_iterations, s.cbc_solves, s.infeasibility_checks,
+      s.infeasibility_overruled, io::human_number(s.schedule_gap), io::human_number(s.cbc_seconds),
+      io::human_number(s.seconds));
 }
 
 namespace {

@@ -1,4 +1,5 @@
 #include "coba/solver/repair.hpp"
+#include "coba/io/number.hpp"
 
 #include <fmt/format.h>
 
@@ -40,9 +41,9 @@ const char* to_string(RepairStatus status) {
 std::string format_stats(const RepairStats& s) {
   return fmt::format(
       "nodes: {}\nqps: {}\npc_prunes: {}\nstn_prunes: {}\nbound_prunes: {}\npair_branches: {}\nhull_branches: {}\n"
-      "candidates: {}\npolished: {}\nqp_failures: {}\nnumeric_rejects: {}\nseconds: {:.6f}\n",
+      "candidates: {}\npolished: {}\nqp_failures: {}\nnumeric_rejects: {}\nseconds: {}\n",
       s.nodes, s.qps, s.pc_prunes, s.stn_prunes, s.bound_prunes, s.pair_branches, s.hull_branches, s.candidates,
-      s.polished, s.qp_failures, s.numeric_rejects, s.seconds);
+      s.polished, s.qp_failures, s.numeric_rejects, io::human_number(s.seconds));
 }
 
 namespace {

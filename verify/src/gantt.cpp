@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "coba/io/number.hpp"
 #include "coba/model/indexed.hpp"
 
 namespace coba::verify {
@@ -52,7 +53,10 @@ std::string esc(std::string_view text) {
   return out;
 }
 
-std::string num(double x) { return fmt::format("{}", x); }
+/// Numbers in tooltips and the legend: within the checker's default tolerance.
+std::string num(double x) { return io::human_number(x); }
+/// Numbers drawn on the chart beside a bar: to a hundredth, which the axis cannot show finer.
+std::string bar_num(double x) { return io::human_number(x, 0.01); }
 std::string px(double x) { return fmt::format("{:.1f}", x); }
 
 double text_width(std::string_view text) { return static_cast<double>(text.size()) * kCharWidth; }
@@ -364,7 +368,7 @@ class Chart {
   std::pair<double, double> footprint(const Bar& b) const {
     const double x0 = scale_.x(b.start);
     const double x1 = std::max(x0 + 2, scale_.x(b.end));
-    double right = std::max({x1, x0 + text_width(b.label) + 6, x0 + text_width(num(b.start) + "–" + num(b.end)) * 0.8});
+    double right = std::max({x1, x0 + text_width(b.label) + 6, x0 + text_width(bar_num(b.start) + "–" + bar_num(b.end)) * 0.8});
     if (!b.violations.empty()) right = std::max(right, x1 + 4 + text_width("!" + number_list(b.violations)) + 4);
     return {x0, right + 4};
   }
@@ -560,7 +564,7 @@ class Chart {
         body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">{}</text>\n", px(x0), px(top - 3), esc(b.label));
       }
       body_ += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"9\" fill=\"#555\">{}–{}</text>\n", px(x0),
-                           px(top + kBarHeight + 10), esc(num(b.start)), esc(num(b.end)));
+                           px(top + kBarHeight + 10), esc(bar_num(b.start)), esc(bar_num(b.end)));
       draw_earliest_starts(b, top);
       if (bad) {
         const std::string list = number_list(b.violations);
