@@ -229,3 +229,30 @@ TEST(TemporalExitCodes, StatusSaysInconsistentOrUndecided) {
 }
 
 }  // namespace
+
+// --- numbers for people ---
+
+namespace {
+
+TEST(HumanNumbers, ReportsPrintTheShortestDecimalThatTellsValuesApart) {
+  const fs::path dir = scratch("human-numbers");
+  std::string text = slurp(source() / "data/examples/fig3/valid.json");
+  const std::string from = "{\"node\": \"T1\", \"robot\": \"r1\", \"start\": 15}";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "{\"node\": \"T1\", \"robot\": \"r1\", \"start\": 14.577379737113251}");
+  std::ofstream(dir / "early.json") << text;
+  const CommandRun verify = coba("verify " + example("fig3/instance.json") + " early.json", dir);
+  EXPECT_EQ(verify.code, 1) << verify.output;
+  EXPECT_NE(verify.output.find("starts at 14.57738, before its bid's earliest start 15"), std::string::npos) << verify.output;
+  const CommandRun repair = coba("repair " + example("fig3/instance.json") + " early.json -o repaired.json", dir);
+  EXPECT_EQ(repair.code, 0) << repair.output;
+  EXPECT_NE(repair.output.find("T1: start 14.57738 -> 15 (shift +0.42262)"), std::string::npos) << repair.output;
+  // JSON keeps every digit.
+  const CommandRun json = coba("verify --json " + example("fig3/instance.json") + " early.json", dir);
+  EXPECT_NE(json.output.find("14.577379737113251"), std::string::npos) << json.output;
+  for (const CommandRun* r : {&verify, &repair}) {
+    EXPECT_EQ(r->output.find("14.5773797"), std::string::npos) << r->output;
+  }
+}
+
+}  // namespace
