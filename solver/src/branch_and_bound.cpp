@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "coba/model/schedule.hpp"
+#include "coba/temporal/deadline.hpp"
 
 namespace coba::solver {
 namespace {
@@ -28,8 +29,7 @@ class Search {
 
   ClearingResult run() {
     const auto begin = std::chrono::steady_clock::now();
-    deadline_ = begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(opt_.time_limit_s));
+    deadline_ = temporal::Deadline::after(opt_.time_limit_s, begin);
     open_ = {ix_.root};
     stats_.root_bound = bound();
     stats_.nodes = 1;
@@ -144,7 +144,7 @@ class Search {
 
   [[nodiscard]] bool out_of_budget() const {
     if (opt_.node_limit > 0 && stats_.nodes >= opt_.node_limit) return true;
-    return opt_.time_limit_s > 0.0 && std::chrono::steady_clock::now() >= deadline_;
+    return deadline_.passed();
   }
 
   /// `refined`: the decision that led here changed the cut's shape (the root,
@@ -240,7 +240,7 @@ class Search {
   [[nodiscard]] model::ScheduleOptions schedule_options(std::uint64_t node_limit) const {
     model::ScheduleOptions o;
     o.dtp.node_limit = node_limit;
-    if (opt_.time_limit_s > 0.0) o.dtp.deadline = deadline_;
+    o.dtp.deadline = deadline_;
     return o;
   }
 
@@ -383,7 +383,7 @@ class Search {
   bool any_covering_ = false;
   bool limit_hit_ = false;
   double unexplored_bound_ = kInfinity;
-  std::chrono::steady_clock::time_point deadline_;
+  temporal::Deadline deadline_;
 };
 
 }  // namespace

@@ -136,8 +136,8 @@ class Search {
 
   /// Looks at the clock every 256 nodes only.
   [[nodiscard]] bool past_deadline() const {
-    if (opt_.deadline == std::chrono::steady_clock::time_point{} || (stats_.nodes & 255U) != 0) return false;
-    return std::chrono::steady_clock::now() >= opt_.deadline;
+    if (opt_.deadline.none() || (stats_.nodes & 255U) != 0) return false;
+    return opt_.deadline.passed();
   }
 
   bool dfs(DtpResult& result, std::size_t depth = 0) {

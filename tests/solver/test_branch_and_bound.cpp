@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 
 #include "coba/model/generate.hpp"
 #include "coba/model/json_io.hpp"
@@ -47,6 +48,31 @@ TEST(BranchAndBound, BundledExamples) {
     EXPECT_EQ(r.reason, UnallocatableReason::Temporal);
     EXPECT_NE(r.explanation.find("t3 before t5, t5 before t7 and t7 before or meets t3"), std::string::npos);
   }
+}
+
+// A limit of 9.2e9 s or more overflowed now + limit on the steady clock and
+// stopped the search at once; NaN did too. A huge (or infinite) limit is no
+// limit (temporal/deadline.hpp), and so, documented, are NaN and negatives.
+TEST(BranchAndBound, HugeTimeLimitsMeanNoLimit) {
+  const auto loaded = example("fig3");
+  ASSERT_TRUE(loaded.ok());
+  const model::IndexedInstance ix = model::index_instance(loaded.instance);
+  for (const double limit : {1e10, 9.3e9, 1e300, std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(), -1.0}) {
+    ClearingOptions o;
+    o.time_limit_s = limit;
+    const auto r = solve_branch_and_bound(ix, o);
+    EXPECT_EQ(r.status, ClearingStatus::Optimal) << limit << ": " << r.explanation;
+    EXPECT_DOUBLE_EQ(r.cost, 240.0) << limit;
+  }
+  // The unallocatable example's explanation runs under the same (absent) deadline.
+  const auto impossible = example("impossible");
+  ClearingOptions o;
+  o.time_limit_s = 1e10;
+  const auto r = solve_branch_and_bound(model::index_instance(impossible.instance), o);
+  ASSERT_EQ(r.status, ClearingStatus::Unallocatable);
+  EXPECT_EQ(r.reason, UnallocatableReason::Temporal);
+  EXPECT_NE(r.explanation.find("t3 before t5, t5 before t7 and t7 before or meets t3"), std::string::npos) << r.explanation;
 }
 
 TEST(BranchAndBound, CandidateAbsentNamesTheLeaves) {

@@ -5,6 +5,9 @@
 
 #include "coba/temporal/dtp.hpp"
 
+#include <chrono>
+#include <limits>
+
 namespace coba::temporal {
 namespace {
 
@@ -66,6 +69,45 @@ RC_GTEST_PROP(Dtp, AgreesWithEveryCombinationThroughStn, ()) {
     }
   }
   for (const double t : r.times) RC_ASSERT(t >= 0.0);
+}
+
+// A seconds limit becomes a point on the steady clock only through
+// Deadline::after(), which saturates: `now + 1e10 s` overflowed the clock's
+// nanoseconds and came out in the past ("stop at once"), and NaN cast to
+// ticks is undefined. Huge, infinite, zero, negative and NaN limits: none.
+TEST(Deadline, SaturatesInsteadOfOverflowing) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double s : {0.0, -1.0, -inf, inf, std::numeric_limits<double>::quiet_NaN(), 9.3e9, 1e10, 1e300,
+                         std::numeric_limits<double>::max()}) {
+    const Deadline d = Deadline::after(s);
+    EXPECT_TRUE(d.none()) << s;
+    EXPECT_FALSE(d.passed()) << s;
+    EXPECT_EQ(d.seconds_left(), inf) << s;
+    EXPECT_EQ(d.at(), Deadline::Clock::time_point::max()) << s;
+  }
+  const auto now = Deadline::Clock::now();
+  const Deadline hour = Deadline::after(3600.0, now);
+  EXPECT_FALSE(hour.none());
+  EXPECT_FALSE(hour.passed(now));
+  EXPECT_TRUE(hour.passed(now + std::chrono::hours(2)));
+  EXPECT_NEAR(hour.seconds_left(now), 3600.0, 1e-6);
+  EXPECT_EQ(hour.seconds_left(now + std::chrono::hours(2)), 0.0);
+  // A century is still a deadline; the earlier of two wins.
+  const Deadline century = Deadline::after(3.2e9, now);
+  EXPECT_FALSE(century.none());
+  EXPECT_GT(century.at(), now);
+  EXPECT_EQ(Deadline::earlier(century, hour).at(), hour.at());
+  EXPECT_EQ(Deadline::earlier(Deadline{}, hour).at(), hour.at());
+}
+
+// A DTP search under a huge limit runs to its answer.
+TEST(Deadline, AHugeLimitDoesNotStopADtpSearch) {
+  Dtp dtp;
+  dtp.nodes = 3;
+  dtp.disjunctions.push_back({{{{1, 2, -1.0, false}}, {{2, 1, -1.0, false}}}});
+  DtpOptions o;
+  o.deadline = Deadline::after(1e10);
+  EXPECT_EQ(solve_dtp(dtp, o).status, SolveStatus::Consistent);
 }
 
 TEST(Dtp, ChoosesTheOrderThatFitsAWindow) {

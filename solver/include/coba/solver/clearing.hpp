@@ -31,7 +31,10 @@ enum class UnallocatableReason {
 [[nodiscard]] const char* to_string(UnallocatableReason reason);
 
 /// Limits and tolerances shared by the exact backends. Invariants: limits >= 0
-/// (0: none); tolerance >= 0.
+/// (0: none); tolerance >= 0. The time limit is wall-clock seconds; +∞ or one
+/// too large for the clock is none (temporal/deadline.hpp), and so is NaN or
+/// a negative one for the branch-and-bound (the MILP backend rejects those:
+/// check_options()).
 struct ClearingOptions {
   double time_limit_s = 0.0;
   std::uint64_t node_limit = 0;

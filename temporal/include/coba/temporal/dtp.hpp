@@ -13,11 +13,11 @@
 // earliest one of the chosen alternatives' STN (stn.hpp).
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "coba/temporal/deadline.hpp"
 #include "coba/temporal/solve.hpp"
 #include "coba/temporal/stn.hpp"
 
@@ -42,7 +42,7 @@ struct Dtp {
 struct DtpOptions {
   std::uint64_t node_limit = 0;
   /// The search gives up (Unknown) at this time; the default: never.
-  std::chrono::steady_clock::time_point deadline{};
+  Deadline deadline;
   /// Strict constraints get a separation found by stn.hpp, at most max_gap;
   /// a schedule whose separation would fall below min_gap (so that a checker
   /// with a tolerance could not see it strict) counts as no schedule.
