@@ -421,7 +421,7 @@ ScheduleResult schedule_awards(const IndexedInstance& ix, const std::vector<Sche
     return result;
   }
   if (solved.status == temporal::SolveStatus::Unknown) {
-    result.explanation = "the schedule search reached its node limit";
+    result.explanation = "the schedule search reached its node limit or deadline";
     return result;
   }
   result.status = ScheduleResult::Status::Inconsistent;
@@ -429,12 +429,20 @@ ScheduleResult schedule_awards(const IndexedInstance& ix, const std::vector<Sche
     result.explanation = "no schedule meets every constraint";
     return result;
   }
-  // Deletion: drop each constraint group in turn while the rest stays infeasible.
+  // Deletion: drop each constraint group in turn while the rest stays
+  // infeasible. A group whose drop is undecided (a limit) stays; at the
+  // deadline the rest stay: the kept groups cannot all hold either way.
   const auto& items = compiler.items();
   for (std::size_t k = 0; k < items.size(); ++k) {
     if (items[k].fixed) continue;
+    if (options.dtp.deadline.passed()) {
+      result.core_minimal = false;
+      break;
+    }
     keep[k] = 0;
-    if (temporal::solve_dtp(compiler.dtp(keep), options.dtp).status != temporal::SolveStatus::Inconsistent) keep[k] = 1;
+    const temporal::SolveStatus dropped = temporal::solve_dtp(compiler.dtp(keep), options.dtp).status;
+    if (dropped != temporal::SolveStatus::Inconsistent) keep[k] = 1;
+    if (dropped == temporal::SolveStatus::Unknown) result.core_minimal = false;
   }
   for (std::size_t k = 0; k < items.size(); ++k) {
     if (!items[k].fixed && keep[k] != 0) result.core.push_back(items[k].label);
@@ -449,6 +457,9 @@ ScheduleResult schedule_awards(const IndexedInstance& ix, const std::vector<Sche
   result.explanation = parts.empty() ? "the durations and the hull alone cannot be met"
                                      : text + (parts.size() == 1 ? " cannot hold" : " cannot all hold") +
                                            " with the winners' durations";
+  if (!result.core_minimal) {
+    result.explanation += " (the explanation was not completed within the limit: these may be more than needed)";
+  }
   return result;
 }
 

@@ -34,8 +34,9 @@ class Search {
     stats_.root_bound = bound();
     stats_.nodes = 1;
     visit(0);
+    ClearingResult r = result();  // its explanation counts against the limit too
     stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    return result();
+    return r;
   }
 
  private:
@@ -326,12 +327,23 @@ class Search {
       std::string list;
       for (const std::string& l : r.absent_leaves) list += (list.empty() ? "" : ", ") + l;
       r.explanation = fmt::format("candidate absent: no usable bid or reserve can cover {}", list);
-    } else if (any_covering_ || staffable_covering()) {
+    } else if (const Staffing staffing = any_covering_ ? Staffing::Found : staffable_covering();
+               staffing == Staffing::Unknown) {
+      r.reason = UnallocatableReason::Unclassified;
+      r.explanation =
+          "no covering of the tree both robots can staff and time allows; whether one that robots can staff exists "
+          "was not settled within the limit";
+    } else if (staffing == Staffing::Found) {
       r.reason = UnallocatableReason::Temporal;
-      model::ScheduleOptions so;
+      // The explanation (one schedule search per constraint) stops at the
+      // search's deadline like everything else.
+      model::ScheduleOptions so = schedule_options(0);
       so.explain = true;
       const model::ScheduleResult s = model::schedule_awards(ix_, first_infeasible_, so);
-      r.explanation = "every covering the robots can staff is temporally infeasible; the first tried: " + s.explanation;
+      const std::string why = s.status == model::ScheduleResult::Status::Inconsistent
+                                  ? s.explanation
+                                  : "not explained within the time limit (no schedule, as proven by the search)";
+      r.explanation = "every covering the robots can staff is temporally infeasible; the first tried: " + why;
     } else {
       r.reason = UnallocatableReason::RobotConflict;
       r.explanation = "every covering of the tree needs some robot twice";
@@ -339,19 +351,22 @@ class Search {
     return r;
   }
 
+  enum class Staffing { None, Found, Unknown };
+
   /// After the relaxed schedule check pruned partial allocations, whether some
   /// covering that robots can staff exists (then the instance is temporally,
-  /// not robot-, infeasible); it becomes first_infeasible_.
-  bool staffable_covering() {
-    if (stats_.partial_temporal_prunes == 0) return false;
+  /// not robot-, infeasible); it becomes first_infeasible_. Unknown: the
+  /// limits (the same deadline, a node limit of its own) stopped the look.
+  Staffing staffable_covering() {
+    if (stats_.partial_temporal_prunes == 0) return Staffing::None;
     BranchAndBoundStats sub_stats;
     Search staffing(ix_, opt_, sub_stats, nullptr, true);
     staffing.open_ = {ix_.root};
     staffing.deadline_ = deadline_;
     staffing.visit(0);
-    if (!staffing.any_covering_) return false;
+    if (!staffing.any_covering_) return staffing.limit_hit_ ? Staffing::Unknown : Staffing::None;
     first_infeasible_ = staffing.first_infeasible_;
-    return true;
+    return Staffing::Found;
   }
 
   /// Leaves that leave the tree uncoverable (with every robot free).

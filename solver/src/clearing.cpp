@@ -17,6 +17,7 @@ const char* to_string(UnallocatableReason reason) {
     case UnallocatableReason::CandidateAbsent: return "candidate-absent";
     case UnallocatableReason::RobotConflict: return "robot-conflict";
     case UnallocatableReason::Temporal: return "temporal";
+    case UnallocatableReason::Unclassified: return "unclassified";
   }
   return "?";
 }

@@ -21,6 +21,7 @@
 #include "CoinLpIO.hpp"
 #include "CoinPackedMatrix.hpp"
 #include "OsiClpSolverInterface.hpp"
+#include "coba/temporal/deadline.hpp"
 #include "coba/temporal/relation.hpp"
 #include "coba/temporal/semantics.hpp"
 #include "coba/temporal/stn.hpp"
@@ -870,6 +871,7 @@ struct CbcRun {
   std::uint64_t nodes = 0;
   std::uint64_t iterations = 0;
   double seconds = 0.0;
+  bool stopped = false;  ///< by a limit (the deadline before CBC started counts)
   std::string error;
 };
 
@@ -883,6 +885,7 @@ CbcRun finish(CbcModel& model, const LpModel& lp, CbcRun& run, Clock::time_point
   run.infeasible = model.isProvenInfeasible();
   run.optimal = model.isProvenOptimal();
   run.bound = model.getBestPossibleObjValue();
+  run.stopped = model.isSecondsLimitReached() || model.isNodeLimitReached();
   if (model.bestSolution() != nullptr && !run.infeasible) {
     run.has_solution = true;
     run.x.assign(model.bestSolution(), model.bestSolution() + lp.cols().size());
@@ -924,11 +927,20 @@ void load(const LpModel& lp, OsiClpSolverInterface& solver) {
   }
 }
 
-CbcRun run_cbc(const LpModel& lp, const MilpOptions& o, double time_limit) {
+/// CBC on `lp` until `deadline` (wall clock, CBC's own clock set to elapsed
+/// time: its default, CPU time, runs past the wall clock).
+CbcRun run_cbc(const LpModel& lp, const MilpOptions& o, temporal::Deadline deadline) {
   CbcRun run;
   const auto t0 = Clock::now();
   OsiClpSolverInterface solver;
   load(lp, solver);
+  // What is left once the model is loaded; none left: stopped unstarted.
+  const double time_limit = deadline.none() ? 0.0 : deadline.seconds_left();
+  if (!deadline.none() && !(time_limit > 0.0)) {
+    run.stopped = true;
+    run.seconds = seconds_since(t0);
+    return run;
+  }
   solver.messageHandler()->setLogLevel(o.log_level);
   // Strict rows put two times δ = 1e-5 apart in rows whose big-M is in the
   // hundreds: δ/M is near Clp's primal tolerance (1e-7) once rows are
@@ -941,6 +953,7 @@ CbcRun run_cbc(const LpModel& lp, const MilpOptions& o, double time_limit) {
   solver.setHintParam(OsiDoPresolveInResolve, false, OsiHintDo);
   solver.setDblParam(OsiPrimalTolerance, kPrimalTolerance);
   CbcModel model(solver);
+  model.setUseElapsedTime(true);
   model.setLogLevel(o.log_level);
   model.messageHandler()->setLogLevel(o.log_level);
   const double allowable_gap = std::max(1e-10, o.limits.tolerance / 2.0);
@@ -962,7 +975,7 @@ CbcRun run_cbc(const LpModel& lp, const MilpOptions& o, double time_limit) {
   std::vector<std::string> args{"coba", "-log", std::to_string(o.log_level), "-slog", std::to_string(o.log_level),
                                 "-integerTolerance", "1e-9", "-ratioGap", "0", "-allowableGap",
                                 fmt::format("{}", allowable_gap), "-presolve", "off", "-scaling", "off",
-                                "-primalTolerance", fmt::format("{}", kPrimalTolerance)};
+                                "-primalTolerance", fmt::format("{}", kPrimalTolerance), "-timeMode", "elapsed"};
   if (time_limit > 0.0) {
     args.push_back("-seconds");
     args.push_back(fmt::format("{}", time_limit));
@@ -1324,8 +1337,8 @@ void fill_stats(MilpStats& st, const Formulation& f) {
 /// CBC on `lp`; an infeasibility claim of the standard driver is confirmed
 /// by plain branch and bound (no presolve, no preprocessing) before it is
 /// believed. Counts the runs in `stats`.
-CbcRun solve_confirmed(const LpModel& lp, const MilpOptions& o, double time_limit, MilpStats& stats) {
-  CbcRun run = run_cbc(lp, o, time_limit);
+CbcRun solve_confirmed(const LpModel& lp, const MilpOptions& o, temporal::Deadline deadline, MilpStats& stats) {
+  CbcRun run = run_cbc(lp, o, deadline);
   auto count = [&](const CbcRun& r) {
     ++stats.cbc_solves;
     stats.cbc_nodes += r.nodes;
@@ -1336,8 +1349,7 @@ CbcRun solve_confirmed(const LpModel& lp, const MilpOptions& o, double time_limi
   if (run.error.empty() && run.infeasible && !o.plain_branch_and_bound) {
     MilpOptions plain = o;
     plain.plain_branch_and_bound = true;
-    const double left = time_limit > 0.0 ? std::max(1e-3, time_limit - run.seconds) : 0.0;
-    CbcRun check = run_cbc(lp, plain, left);
+    CbcRun check = run_cbc(lp, plain, deadline);
     count(check);
     ++stats.infeasibility_checks;
     if (check.error.empty() && !check.infeasible) {
@@ -1349,18 +1361,27 @@ CbcRun solve_confirmed(const LpModel& lp, const MilpOptions& o, double time_limi
 }
 
 /// Why an infeasible instance is: robots (the model without time is
-/// infeasible too) or time.
-void classify(const IndexedInstance& ix, const MilpOptions& o, const SignTables& signs, MilpResult& result) {
+/// infeasible too) or time; unclassified if the deadline comes first.
+void classify(const IndexedInstance& ix, const MilpOptions& o, const SignTables& signs, temporal::Deadline deadline,
+              MilpResult& result) {
   ClearingResult& r = result.clearing;
   r.status = ClearingStatus::Unallocatable;
   r.has_allocation = false;
   r.cost = kInf;
   r.lower_bound = kInf;
   Formulation plain = Builder(ix, o, signs, false).build();
-  // The time-free model is an assignment problem: solved without limits.
+  // The time-free model is an assignment problem: no node limit, but the
+  // same deadline.
   MilpOptions unlimited = o;
-  unlimited.limits = {};
-  const CbcRun run = solve_confirmed(plain.lp, unlimited, 0.0, result.stats);
+  unlimited.limits.node_limit = 0;
+  const CbcRun run = solve_confirmed(plain.lp, unlimited, deadline, result.stats);
+  if (run.error.empty() && !run.has_solution && !run.infeasible) {
+    r.reason = UnallocatableReason::Unclassified;
+    r.explanation =
+        "no cut and winners meet the robots and the temporal constraints together; whether robots alone can staff a "
+        "cut was not settled within the time limit";
+    return;
+  }
   if (!run.error.empty()) {
     result.error = run.error;
     r.status = ClearingStatus::Limit;
@@ -1397,6 +1418,9 @@ void classify(const IndexedInstance& ix, const MilpOptions& o, const SignTables&
 
 MilpResult solve_milp(const IndexedInstance& ix, const MilpOptions& options) {
   const auto t0 = Clock::now();
+  // One deadline for the whole call: building, CBC, its confirmation and
+  // the classification each get what is left.
+  const temporal::Deadline deadline = temporal::Deadline::after(options.limits.time_limit_s, t0);
   MilpResult result;
   ClearingResult& r = result.clearing;
   if (const std::string bad = check_options(options); !bad.empty()) {
@@ -1421,14 +1445,14 @@ MilpResult solve_milp(const IndexedInstance& ix, const MilpOptions& options) {
   }
   const Formulation f = Builder(ix, options, signs, true).build();
   fill_stats(result.stats, f);
-  CbcRun run = solve_confirmed(f.lp, options, options.limits.time_limit_s, result.stats);
+  CbcRun run = solve_confirmed(f.lp, options, deadline, result.stats);
   if (!run.error.empty()) {
     result.error = run.error;
     result.stats.seconds = seconds_since(t0);
     return result;
   }
   if (run.infeasible) {
-    classify(ix, options, signs, result);
+    classify(ix, options, signs, deadline, result);
     result.stats.seconds = seconds_since(t0);
     return result;
   }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <chrono>
 #include <fmt/format.h>
 #include <fstream>
 #include <limits>
@@ -73,6 +74,36 @@ TEST(BranchAndBound, HugeTimeLimitsMeanNoLimit) {
   ASSERT_EQ(r.status, ClearingStatus::Unallocatable);
   EXPECT_EQ(r.reason, UnallocatableReason::Temporal);
   EXPECT_NE(r.explanation.find("t3 before t5, t5 before t7 and t7 before or meets t3"), std::string::npos) << r.explanation;
+}
+
+// Every phase counts against the limit. Here (coba gen --seed 5 --robots 2
+// --types 1 --reserve 1 --absent 0 --windows 0.5 --window-slack 0.02
+// --max-nodes 30 --depth 3 --bid-density 0.3) the search proves "temporal"
+// in a fraction of a second, but explaining the first covering (one schedule
+// search per constraint, dozens of reserve orders) took minutes with no
+// deadline. Under a 2 s limit the answer stays proven and the explanation
+// says it was cut short; the bound of 60 s only catches a run that ignores
+// the deadline (it took over 300 s), it is not a timing test.
+TEST(BranchAndBound, TheExplanationRespectsTheTimeLimit) {
+  const model::LoadResult loaded =
+      model::load_instance(std::string(COBA_SOURCE_DIR) + "/tests/data/solver/slow-explanation.json");
+  ASSERT_TRUE(loaded.ok());
+  ClearingOptions o;
+  o.time_limit_s = 2.0;
+  const auto begin = std::chrono::steady_clock::now();
+  const auto r = solve_branch_and_bound(model::index_instance(loaded.instance), o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_LT(seconds, 60.0);
+  if (r.status == ClearingStatus::Limit) {
+    // A slow machine may not even finish the search in 2 s: a limit, honestly.
+    EXPECT_FALSE(r.has_allocation);
+    return;
+  }
+  ASSERT_EQ(r.status, ClearingStatus::Unallocatable) << r.explanation;
+  EXPECT_EQ(r.reason, UnallocatableReason::Temporal);
+  EXPECT_TRUE(r.explanation.find("not completed within the limit") != std::string::npos ||
+              r.explanation.find("not explained within the time limit") != std::string::npos)
+      << r.explanation;
 }
 
 TEST(BranchAndBound, CandidateAbsentNamesTheLeaves) {

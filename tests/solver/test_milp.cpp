@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -494,6 +495,41 @@ TEST(Milp, RejectsAStrictGapTheCheckerCannotSee) {
   EXPECT_NE(m.error, "");
   EXPECT_FALSE(m.clearing.has_allocation);
   EXPECT_EQ(check_options(MilpOptions{}), "");
+}
+
+// A limit too large for the clock is no limit (temporal/deadline.hpp); NaN
+// and negative limits are rejected, never read as "stop now".
+TEST(Milp, HugeTimeLimitsMeanNoLimitAndNanIsRejected) {
+  const model::Instance inst = load(source_dir() / "data" / "examples" / "fig3" / "instance.json");
+  for (const double limit : {1e10, 1e300, std::numeric_limits<double>::infinity()}) {
+    MilpOptions o;
+    o.limits.time_limit_s = limit;
+    const MilpResult m = milp(inst, o);
+    ASSERT_EQ(m.clearing.status, ClearingStatus::Optimal) << limit << ": " << m.clearing.explanation << m.error;
+    EXPECT_NEAR(m.clearing.cost, 240.0, kCostTolerance);
+  }
+  for (const double limit : {std::numeric_limits<double>::quiet_NaN(), -1.0}) {
+    MilpOptions o;
+    o.limits.time_limit_s = limit;
+    EXPECT_NE(check_options(o), "") << limit;
+    EXPECT_NE(milp(inst, o).error, "") << limit;
+  }
+}
+
+// One deadline for the whole call: once it has passed (here, while the model
+// is built), CBC is not started, and neither is the confirmation or the
+// classification of an infeasible model.
+TEST(Milp, NoTimeLeftStartsNoCbcRun) {
+  for (const char* example : {"fig3", "impossible"}) {
+    const model::Instance inst = load(source_dir() / "data" / "examples" / example / "instance.json");
+    MilpOptions o;
+    o.limits.time_limit_s = 1e-9;
+    const MilpResult m = milp(inst, o);
+    EXPECT_EQ(m.error, "") << example;
+    EXPECT_EQ(m.clearing.status, ClearingStatus::Limit) << example << ": " << m.clearing.explanation;
+    EXPECT_EQ(m.stats.cbc_nodes, 0U) << example;
+    EXPECT_EQ(m.stats.cbc_iterations, 0U) << example;
+  }
 }
 
 TEST(Milp, StatsArePrintedOnePerLine) {

@@ -34,13 +34,17 @@ struct ScheduleOptions {
   temporal::DtpOptions dtp;
   /// On failure, find a minimal set of constraints that cannot all hold (one
   /// DTP solve per constraint; off for callers that only need the answer).
+  /// The search stops at dtp.deadline (and dtp.node_limit per solve); then
+  /// the set is not minimal (ScheduleResult::core_minimal false).
   bool explain = false;
 };
 
 /// Invariants: Consistent ⇒ starts[k] is award k's start, milestones holds a
 /// time for each free milestone of an AND node above the cut, and the
 /// schedule meets every constraint; Inconsistent ⇒ `explanation` says why
-/// (the core when options.explain; `core` its items); InvalidCut ⇒ the awards
+/// (the core when options.explain; `core` its items, a set that cannot all
+/// hold, minimal unless a limit cut the explanation short: core_minimal);
+/// Unknown ⇒ a limit of options.dtp stopped the search; InvalidCut ⇒ the awards
 /// are not a cut of a solution tree and `explanation` says how.
 struct ScheduleResult {
   enum class Status { Consistent, Inconsistent, Unknown, InvalidCut } status = Status::Unknown;
@@ -48,6 +52,7 @@ struct ScheduleResult {
   std::map<std::string, double> milestones;
   double gap = 0.0;
   std::vector<std::string> core;
+  bool core_minimal = true;
   std::string explanation;
   temporal::DtpStats stats;
 };

@@ -26,15 +26,16 @@ enum class UnallocatableReason {
   CandidateAbsent,  ///< some leaves have no finite bid and no way around them
   RobotConflict,    ///< every covering needs a robot twice
   Temporal,         ///< every covering that robots could staff is temporally infeasible
+  Unclassified,     ///< no allocation exists, but a limit stopped the search for which of the above is why
 };
 
 [[nodiscard]] const char* to_string(UnallocatableReason reason);
 
 /// Limits and tolerances shared by the exact backends. Invariants: limits >= 0
-/// (0: none); tolerance >= 0. The time limit is wall-clock seconds; +∞ or one
-/// too large for the clock is none (temporal/deadline.hpp), and so is NaN or
-/// a negative one for the branch-and-bound (the MILP backend rejects those:
-/// check_options()).
+/// (0: none); tolerance >= 0. The time limit is wall-clock seconds for the
+/// whole call, explanations included; +∞ or one too large for the clock is
+/// none (temporal/deadline.hpp), and so is NaN or a negative one for the
+/// branch-and-bound (the MILP backend rejects those: check_options()).
 struct ClearingOptions {
   double time_limit_s = 0.0;
   std::uint64_t node_limit = 0;

@@ -80,7 +80,10 @@ struct MilpOptions {
 /// instance was decided without CBC (candidate absent), one more for each
 /// infeasibility check (the standard driver's "infeasible" re-solved by
 /// plain branch and bound) and one for naming the reason of an infeasible
-/// model (solved again without its temporal constraints, without limits).
+/// model (solved again without its temporal constraints, without a node
+/// limit but before the same deadline: one deadline, from
+/// limits.time_limit_s, bounds the whole solve_milp() call, and CBC measures
+/// it in wall-clock time).
 struct MilpStats {
   int variables = 0;
   int binaries = 0;
