@@ -72,6 +72,7 @@ struct Winner {
   double duration = 1.0;
   double earliest = 0.0;
   std::string label;  ///< "the bid of r1", "the bid of r2 for r7", "the reserve"
+  double cost = 0.0;
 };
 
 /// Invariants (when plan_allocation found no problem): award_of_node and
@@ -130,7 +131,7 @@ std::vector<std::string> plan_allocation(const model::IndexedInstance& ix, const
         continue;
       }
       const model::Reserve& r = inst.auction.reserves[at(node.reserve)];
-      w = {r.duration, r.earliest_start, "the reserve"};
+      w = {r.duration, r.earliest_start, "the reserve", r.cost};
       continue;
     }
     const bool indirect = a.winner == model::WinnerKind::Indirect;
@@ -174,7 +175,8 @@ std::vector<std::string> plan_allocation(const model::IndexedInstance& ix, const
     ++uses[at(relay)];
     if (indirect) ++uses[at(executor)];
     w = {bid->duration, bid->earliest_start,
-         indirect ? fmt::format("the bid of {} for {}", a.robot, a.executor) : fmt::format("the bid of {}", a.robot)};
+         indirect ? fmt::format("the bid of {} for {}", a.robot, a.executor) : fmt::format("the bid of {}", a.robot),
+         bid->cost};
   }
   for (std::size_t r = 0; r < uses.size(); ++r) {
     if (uses[r] > 1) {
@@ -1532,13 +1534,19 @@ void fill_schedule(const Model& m, const std::vector<double>& starts, const std:
   model::Allocation& out = result.allocation;
   out.method = out.method.empty() ? "coba repair" : out.method + " + coba repair";
   result.squared_distance = 0.0;
+  // Everything derived is derived again: a stale end, award cost or total
+  // in the input must not survive into a schedule that verify/ would reject.
+  double total = 0.0;
   for (std::size_t k = 0; k < out.awards.size(); ++k) {
     const double shift = starts[k] - m.given[k];
     result.shifts.push_back({out.awards[k].node, m.given[k], starts[k], shift});
     result.squared_distance += shift * shift;
     out.awards[k].start = starts[k];
     if (out.awards[k].end) out.awards[k].end = starts[k] + m.plan.winners[k].duration;
+    if (out.awards[k].cost) out.awards[k].cost = m.plan.winners[k].cost;
+    total += m.plan.winners[k].cost;
   }
+  out.total_cost = total;
   for (const Var& var : m.vars) {
     if (var.kind != VarKind::Milestone) continue;
     out.milestones[inst.tree.nodes[at(var.node)].milestones[at(var.milestone)].id] = tp_time[at(var.start.tp)];

@@ -291,6 +291,25 @@ TEST(Repair, FeasibleScheduleIsKeptWithZeroShift) {
   expect_valid(inst, r);
 }
 
+// A misreported total or award cost is not the input's to keep: repair
+// writes what the winners cost (each bid and reserve here costs 1).
+TEST(Repair, DerivedCostsAreRecomputed) {
+  const Instance inst = two_leaves(allen_rel({"<", "m"})).build();
+  for (const bool overlap : {false, true}) {
+    Allocation given = allocation({direct("A", "rA", 20), direct("B", "rB", overlap ? 26 : 40)});
+    given.awards[0].cost = 7.0;
+    given.total_cost = 200.0;
+    const RepairResult r = repair_schedule(inst, given);
+    ASSERT_EQ(r.status, RepairStatus::Repaired) << r.explanation;
+    ASSERT_TRUE(r.allocation.awards[0].cost.has_value());
+    EXPECT_EQ(*r.allocation.awards[0].cost, 1.0);
+    EXPECT_FALSE(r.allocation.awards[1].cost.has_value());  // not reported, not added
+    ASSERT_TRUE(r.allocation.total_cost.has_value());
+    EXPECT_EQ(*r.allocation.total_cost, 2.0);
+    expect_valid(inst, r);
+  }
+}
+
 TEST(Repair, OverlapIsSplitEvenly) {
   // A [20, 30], B [26, 31] overlap by 4; A {< m} B: each moves 2.
   const Instance inst = two_leaves(allen_rel({"<", "m"})).build();

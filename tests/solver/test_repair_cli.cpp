@@ -67,6 +67,35 @@ TEST(RepairCli, OutputFileIsWrittenAndVerified) {
   EXPECT_EQ(verified.code, 0) << verified.output << verified.err;
 }
 
+// Repair writes derived numbers afresh (total cost, award costs, ends): its
+// output passes `coba verify` whenever repair succeeds, for every bundled
+// allocation with its instance (fig3/invalid-schedule.json misreports its
+// total, 200 for 240: repair used to keep it).
+TEST(RepairCli, EveryBundledAllocationRepairedPassesVerify) {
+  namespace fs = std::filesystem;
+  int repaired = 0;
+  for (const auto& dir : fs::directory_iterator(fs::path(COBA_SOURCE_DIR) / "data" / "examples")) {
+    const fs::path instance = dir.path() / "instance.json";
+    if (!fs::exists(instance)) continue;
+    for (const auto& file : fs::directory_iterator(dir.path())) {
+      if (file.path().extension() != ".json" || file.path().filename() == "instance.json") continue;
+      const fs::path out = scratch() / (dir.path().filename().string() + "-" + file.path().filename().string());
+      fs::remove(out);
+      const CommandRun r = run("repair " + instance.string() + " " + file.path().string() + " -o " + out.string());
+      if (r.code != 0) continue;
+      ++repaired;
+      const CommandRun verified = run("verify " + instance.string() + " " + out.string());
+      EXPECT_EQ(verified.code, 0) << file.path() << " repaired to " << out << ":\n" << verified.output << verified.err;
+    }
+  }
+  EXPECT_GE(repaired, 3);
+  const coba::model::AllocationRead fixed =
+      coba::model::read_allocation_file((scratch() / "fig3-invalid-schedule.json").string());
+  ASSERT_TRUE(fixed.ok()) << fixed.error.describe();
+  ASSERT_TRUE(fixed.allocation.total_cost.has_value());
+  EXPECT_EQ(*fixed.allocation.total_cost, 240.0);
+}
+
 TEST(RepairCli, FeasibleScheduleIsReportedUnchanged) {
   const CommandRun r = run("repair " + data("two-leaves.json") + " " + data("feasible.json") + " -o - --json");
   ASSERT_EQ(r.code, 0) << r.err;

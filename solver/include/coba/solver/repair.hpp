@@ -79,9 +79,10 @@ struct RepairStats {
 ///    found before the limit (then it meets every constraint but may not be
 ///    the nearest);
 ///  - has_schedule ⇒ `allocation` has the input's awards in the input's
-///    order with the same winners and reported costs, new starts (and
-///    reported ends moved with them), and every free milestone of an AND node
-///    above the cut given a time;
+///    order with the same winners, new starts (and reported ends moved with
+///    them), reported award costs set to the winners' costs, total_cost the
+///    winners' costs summed in award order (whatever the input said), and
+///    every free milestone of an AND node above the cut given a time;
 ///    shifts has one entry per award in that order and squared_distance is
 ///    the sum of their squares;
 ///  - status == InvalidAllocation ⇔ problems is non-empty;
