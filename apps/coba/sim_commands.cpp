@@ -2,7 +2,9 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "coba/atomic_file.hpp"
@@ -10,6 +12,7 @@
 #include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/simulation.hpp"
+#include "coba/sim/sweep.hpp"
 
 namespace coba::apps {
 namespace {
@@ -22,7 +25,21 @@ struct SimCommandOptions {
   std::string trace;
   int runs = 1;
   unsigned jobs = 0;
+  bool json = false;
 };
+
+/// A statistic as JSON: counters as integers, the rest (means) as doubles,
+/// which nlohmann writes with every digit needed to read them back.
+nlohmann::json stat_json(double value) {
+  if (value == static_cast<double>(static_cast<std::int64_t>(value)) && std::abs(value) < 0x1.0p53) return static_cast<std::int64_t>(value);
+  return value;
+}
+
+nlohmann::json run_json(const sim::RunResult& result) {
+  nlohmann::json stats = nlohmann::json::object();
+  for (const auto& [name, value] : sim::stat_items(result)) stats[name] = stat_json(value);
+  return stats;
+}
 
 int run_sim(const SimCommandOptions& opt) {
   std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sim");
@@ -35,19 +52,25 @@ int run_sim(const SimCommandOptions& opt) {
     return kExitBadInput;
   }
   if (const auto problems = sim::validate(config); !problems.empty()) {
-    for (const model::Problem& p : problems) std::cerr << "coba sim: " << p.describe() << '\n';
+    const std::string source = opt.config.empty() ? std::string("the default config") : opt.config;
+    for (const model::Problem& p : problems) std::cerr << "coba sim: " << source << ": at " << p.describe() << '\n';
     return kExitBadInput;
   }
   if (!opt.trace.empty() && opt.runs > 1) {
     std::cerr << "coba sim: --trace records one run; drop it or use --runs 1\n";
     return kExitBadInput;
   }
+  const char* approach = sim::to_string(config.approach);
 
-  std::cout << "approach: " << sim::to_string(config.approach) << '\n';
   if (opt.runs == 1) {
     const sim::RunResult result =
         sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = !opt.trace.empty()});
-    for (const auto& [name, value] : sim::stat_items(result)) std::cout << name << ": " << fmt::format("{}", value) << '\n';
+    if (opt.json) {
+      std::cout << nlohmann::json{{"approach", approach}, {"seed", result.seed}, {"stats", run_json(result)}}.dump() << '\n';
+    } else {
+      std::cout << "approach: " << approach << "\nseed: " << result.seed << '\n';
+      for (const auto& [name, value] : sim::stat_items(result)) std::cout << name << ": " << fmt::format("{}", value) << '\n';
+    }
     if (!opt.trace.empty()) {
       AtomicFile out(opt.trace);
       std::string error;
@@ -59,20 +82,45 @@ int run_sim(const SimCommandOptions& opt) {
     }
     return kExitOk;
   }
-  // Runs k = 0..runs-1 use seeds seed + k; mean and sample standard deviation per statistic.
-  std::vector<std::uint64_t> seeds;
-  for (int k = 0; k < opt.runs; ++k) seeds.push_back(config.seed + static_cast<std::uint64_t>(k));
-  const std::vector<sim::RunResult> results = sim::run_many(config, seeds, config.steps, opt.jobs);
-  std::cout << "runs: " << opt.runs << '\n';
-  const auto names = sim::stat_items(results[0]);
+
+  // Runs k = 0..runs-1 use seeds seed + k, each printed as it ends (in
+  // order); then mean and sample standard deviation per statistic, kept
+  // running so that nothing grows with the number of runs.
+  const auto runs = static_cast<std::size_t>(opt.runs);
+  if (!opt.json) std::cout << "approach: " << approach << "\nruns: " << opt.runs << '\n' << std::flush;
+  std::vector<std::string> names;
+  std::vector<sim::RunningSummary> summaries;
+  sim::run_each(
+      config, runs, [&](std::size_t k) { return config.seed + static_cast<std::uint64_t>(k); }, config.steps, opt.jobs,
+      [&](std::size_t k, const sim::RunResult& r) {
+        const auto items = sim::stat_items(r);
+        if (names.empty()) {
+          for (const auto& item : items) names.push_back(item.first);
+          summaries.resize(items.size());
+        }
+        for (std::size_t s = 0; s < items.size(); ++s) summaries[s].add(items[s].second);
+        if (opt.json) {
+          std::cout << nlohmann::json{{"run", k}, {"seed", r.seed}, {"approach", approach}, {"stats", run_json(r)}}.dump() << '\n';
+        } else {
+          std::cout << fmt::format("run: {}/{} seed: {} nct: {} nft: {} sites_issued: {}\n", k + 1, runs, r.seed, r.stats.nct, r.stats.nft,
+                                   r.stats.sites_issued);
+        }
+        std::cout << std::flush;
+      });
+  nlohmann::json mean = nlohmann::json::object(), stddev = nlohmann::json::object();
   for (std::size_t s = 0; s < names.size(); ++s) {
-    if (names[s].first == "seed") continue;
-    double mean = 0.0, sq = 0.0;
-    for (const auto& r : results) mean += sim::stat_items(r)[s].second;
-    mean /= opt.runs;
-    for (const auto& r : results) sq += std::pow(sim::stat_items(r)[s].second - mean, 2);
-    std::cout << names[s].first << "_mean: " << fmt::format("{}", mean) << '\n';
-    std::cout << names[s].first << "_stddev: " << fmt::format("{}", std::sqrt(sq / (opt.runs - 1))) << '\n';
+    const sim::Summary summary = summaries[s].summary();
+    if (opt.json) {
+      mean[names[s]] = summary.mean;
+      stddev[names[s]] = summary.stddev;
+    } else {
+      std::cout << names[s] << "_mean: " << fmt::format("{}", summary.mean) << '\n';
+      std::cout << names[s] << "_stddev: " << fmt::format("{}", summary.stddev) << '\n';
+    }
+  }
+  if (opt.json) {
+    std::cout << nlohmann::json{{"approach", approach}, {"runs", runs}, {"first_seed", config.seed}, {"mean", mean}, {"stddev", stddev}}.dump()
+              << '\n';
   }
   return kExitOk;
 }
@@ -84,13 +132,19 @@ void add_sim_commands(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("sim", "Run the disaster-response simulation (paper §5; docs/sim.md); prints NCT, NFT and statistics");
   cmd->add_option("--config", opt->config, "Config file (JSON, docs/sim.md; data/paper/table1.json holds Table 1); default: Table 1");
   cmd->add_option("--seed", opt->seed, "Seed (overrides the config's run.seed)");
-  cmd->add_option("--steps", opt->steps, "Time steps (overrides run.steps)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--steps", opt->steps, fmt::format("Time steps, at most {} (overrides run.steps)", sim::kMaxSteps))
+      ->check(CLI::Range(std::int64_t{0}, sim::kMaxSteps));
   cmd->add_option("--approach", opt->approach, "coba, traderbots or cobos (overrides run.approach)");
   cmd->add_option("--trace", opt->trace, "Write the event log (JSON lines) here");
-  cmd->add_option("--runs", opt->runs, "Independent runs, seeds seed, seed+1, ...; prints mean and standard deviation")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--runs", opt->runs,
+                  fmt::format("Independent runs, at most {}, seeds seed, seed+1, ...; prints each run as it ends, then mean and standard "
+                              "deviation",
+                              sim::kMaxRuns))
+      ->check(CLI::Range(1, sim::kMaxRuns))
       ->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Threads for --runs (0: one per core)")->capture_default_str();
+  cmd->add_flag("--json", opt->json,
+                "Print JSON instead: one object for one run; with --runs one line per run, then one with the means and deviations");
   cmd->callback([opt, &exit_code] { exit_code = run_sim(*opt); });
 }
 

@@ -1,5 +1,7 @@
 #include "coba/sim/config.hpp"
 
+#include <algorithm>
+#include <fmt/format.h>
 #include <type_traits>
 #include <fstream>
 #include <initializer_list>
@@ -203,8 +205,10 @@ int SimConfig::robot_count() const {
 
 std::vector<model::Problem> validate(const SimConfig& c) {
   std::vector<model::Problem> out;
-  positive(out, c.width, "/arena/width");
-  positive(out, c.height, "/arena/height");
+  for (const auto& [side, path] : {std::pair{c.width, "/arena/width"}, std::pair{c.height, "/arena/height"}}) {
+    positive(out, side, path);
+    if (side > kMaxArenaSide) out.push_back({path, fmt::format("{} is too large: at most {:g} (the limit of docs/sim.md)", side, kMaxArenaSide)});
+  }
   for (int k = 0; k < kTypeCount; ++k) {
     const RobotTypeConfig& t = c.types[static_cast<std::size_t>(k)];
     const std::string p = std::string("/robot_types/") + kTypeIds[k];
@@ -213,9 +217,27 @@ std::vector<model::Problem> validate(const SimConfig& c) {
     positive(out, t.sensing_range, p + "/sensing_range");
     positive(out, t.work_factor, p + "/work_factor");
   }
-  if (c.robot_count() <= 0) out.push_back({"/robot_types", "the team needs at least one robot"});
+  std::int64_t robots = 0;  // wide: counts set in code are not bounded by the reader
+  for (const RobotTypeConfig& t : c.types) robots += t.count;
+  if (robots <= 0) out.push_back({"/robot_types", "the team needs at least one robot"});
+  if (robots > kMaxRobots) {
+    out.push_back({"/robot_types", fmt::format("{} robots are too many: at most {} in all (the limit of docs/sim.md)", robots, kMaxRobots)});
+  }
   if (c.arrivals.lambda < 0.0) out.push_back({"/arrivals/lambda", "must be >= 0"});
   positive(out, c.arrivals.period, "/arrivals/period");
+  if (c.arrivals.lambda >= 0.0 && c.arrivals.period > 0.0) {
+    // Both tests are written so that an overflow to infinity fails them.
+    const double per_step = c.arrivals.lambda / c.arrivals.period;
+    const double expected = per_step * static_cast<double>(std::max<std::int64_t>(c.steps, 0));
+    if (!(per_step <= kMaxSitesPerStep)) {
+      out.push_back({"/arrivals/lambda", fmt::format("lambda {} per {} steps is too high: at most {:g} sites a step (the limit of docs/sim.md)",
+                                                     c.arrivals.lambda, c.arrivals.period, kMaxSitesPerStep)});
+    } else if (!(expected <= kMaxExpectedSites)) {
+      out.push_back({"/arrivals/lambda", fmt::format("lambda {} per {} steps over {} steps is about {:.0f} sites, too many: at most {:g} a run "
+                                                     "(the limit of docs/sim.md; lower lambda or the steps)",
+                                                     c.arrivals.lambda, c.arrivals.period, c.steps, expected, kMaxExpectedSites)});
+    }
+  }
   positive(out, c.comm.mu2, "/communication/mu2");
   positive(out, c.comm.sigma2_squared, "/communication/sigma2_squared");
   positive(out, c.acquaintance.mu1, "/acquaintance/mu1");
@@ -230,6 +252,7 @@ std::vector<model::Problem> validate(const SimConfig& c) {
   check_range(out, c.site.transport, "/site/durations/transport");
   if (c.coordination.reauction_interval < 1) out.push_back({"/coordination/reauction_interval", "must be >= 1"});
   if (c.steps < 0) out.push_back({"/run/steps", "must be >= 0"});
+  if (c.steps > kMaxSteps) out.push_back({"/run/steps", fmt::format("{} is too large: at most {} (the limit of docs/sim.md)", c.steps, kMaxSteps)});
   return out;
 }
 

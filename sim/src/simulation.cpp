@@ -1,5 +1,8 @@
 #include "coba/sim/simulation.hpp"
 
+#include <map>
+#include <mutex>
+
 #include "coba/sim/sweep.hpp"
 
 namespace coba::sim {
@@ -9,7 +12,6 @@ std::vector<std::pair<std::string, double>> stat_items(const RunResult& r) {
   const CoordinationStats& c = r.coordination;
   const auto d = [](std::int64_t v) { return static_cast<double>(v); };
   return {
-      {"seed", static_cast<double>(r.seed)},
       {"steps", d(s.steps)},
       {"sites_issued", d(s.sites_issued)},
       {"sites_discovered", d(s.sites_discovered)},
@@ -67,11 +69,24 @@ RunResult run_simulation(const SimConfig& config, const RunOptions& options) {
 
 std::vector<RunResult> run_many(const SimConfig& config, const std::vector<std::uint64_t>& seeds, std::int64_t steps, unsigned jobs) {
   std::vector<RunResult> results(seeds.size());
-  // Runs share nothing but `config`.
-  parallel_for(seeds.size(), jobs, [&](std::size_t k) {
-    results[k] = run_simulation(config, RunOptions{.seed = seeds[k], .steps = steps, .trace = false});
-  });
+  run_each(
+      config, seeds.size(), [&](std::size_t k) { return seeds[k]; }, steps, jobs,
+      [&](std::size_t k, const RunResult& r) { results[k] = r; });
   return results;
+}
+
+void run_each(const SimConfig& config, std::size_t count, const std::function<std::uint64_t(std::size_t)>& seed_of, std::int64_t steps,
+              unsigned jobs, const std::function<void(std::size_t, const RunResult&)>& on_result) {
+  std::mutex mutex;
+  std::map<std::size_t, RunResult> waiting;  // done, but an earlier run is not
+  std::size_t next = 0;                      // the next k to hand over
+  // Runs share nothing but `config`.
+  parallel_for(count, jobs, [&](std::size_t k) {
+    RunResult r = run_simulation(config, RunOptions{.seed = seed_of(k), .steps = steps, .trace = false});
+    const std::lock_guard lock(mutex);
+    waiting.emplace(k, std::move(r));
+    for (auto it = waiting.begin(); it != waiting.end() && it->first == next; it = waiting.erase(it), ++next) on_result(it->first, it->second);
+  });
 }
 
 }  // namespace coba::sim

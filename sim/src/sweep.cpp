@@ -4,6 +4,8 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <fmt/format.h>
 #include <thread>
 
@@ -151,17 +153,47 @@ Summary summarize(std::span<const double> values) {
   return s;
 }
 
+void RunningSummary::add(double value) {
+  ++n_;
+  const double delta = value - mean_;
+  mean_ += delta / n_;
+  squares_ += delta * (value - mean_);
+}
+
+Summary RunningSummary::summary() const {
+  Summary s;
+  s.n = n_;
+  s.mean = mean_;
+  if (n_ < 2) return s;
+  s.stddev = std::sqrt(squares_ / (n_ - 1));
+  s.ci95 = student_t975(n_ - 1) * s.stddev / std::sqrt(static_cast<double>(n_));
+  return s;
+}
+
 void parallel_for(std::size_t count, unsigned jobs, const std::function<void(std::size_t)>& work) {
   if (jobs == 0) jobs = std::max(1U, std::thread::hardware_concurrency());
   jobs = std::min<unsigned>(jobs, static_cast<unsigned>(std::max<std::size_t>(1, count)));
-  // Each worker takes the next unclaimed index.
+  // Each worker takes the next unclaimed index. The first exception (say
+  // std::bad_alloc) stops the claiming and is rethrown here, on the calling
+  // thread: escaping a worker it would terminate the process.
   std::atomic<std::size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
   const auto loop = [&] {
-    for (std::size_t k = next++; k < count; k = next++) work(k);
+    try {
+      for (std::size_t k = next++; k < count; k = next++) work(k);
+    } catch (...) {
+      next = count;
+      const std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
   };
-  std::vector<std::jthread> workers;
-  for (unsigned j = 1; j < jobs; ++j) workers.emplace_back(loop);
-  loop();
+  {
+    std::vector<std::jthread> workers;
+    for (unsigned j = 1; j < jobs; ++j) workers.emplace_back(loop);
+    loop();
+  }  // joined
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace coba::sim

@@ -106,3 +106,58 @@ TEST(SimConfig, MissingFileIsAnInputError) {
 
 }  // namespace
 }  // namespace coba::sim
+
+namespace coba::sim {
+namespace {
+
+/// The pointers of validate()'s problems.
+std::vector<std::string> problem_paths(const SimConfig& c) {
+  std::vector<std::string> out;
+  for (const model::Problem& p : validate(c)) out.push_back(p.path);
+  return out;
+}
+
+TEST(SimConfig, SizesAndRatesBeyondTheLimitsAreRefused) {
+  using Paths = std::vector<std::string>;
+  EXPECT_TRUE(validate(SimConfig{}).empty());
+  SimConfig c;
+  c.arrivals.lambda = 1e308;  // once a hang: a Poisson draw of mean 1e304 never ends
+  EXPECT_EQ(problem_paths(c), Paths{"/arrivals/lambda"});
+  c = {};
+  c.arrivals.period = 1e-300;  // λ / period overflows to infinity
+  EXPECT_EQ(problem_paths(c), Paths{"/arrivals/lambda"});
+  c = {};
+  c.arrivals.lambda = kMaxSitesPerStep * c.arrivals.period;  // at the limit: a site a step ×100, 100 steps
+  c.steps = 100;
+  EXPECT_TRUE(validate(c).empty());
+  c.steps = 1001;  // 100,100 sites expected
+  EXPECT_EQ(problem_paths(c), Paths{"/arrivals/lambda"});
+  c = {};
+  c.types = {RobotTypeConfig{400, 1, 1, 1}, RobotTypeConfig{400, 1, 1, 1}, RobotTypeConfig{200, 1, 1, 1}};
+  EXPECT_TRUE(validate(c).empty());  // kMaxRobots
+  c.types[2].count = 201;
+  EXPECT_EQ(problem_paths(c), Paths{"/robot_types"});
+  c.types = {RobotTypeConfig{2147483647, 1, 1, 1}, RobotTypeConfig{2147483647, 1, 1, 1}, RobotTypeConfig{1, 1, 1, 1}};  // no overflow
+  EXPECT_EQ(problem_paths(c), Paths{"/robot_types"});
+  c = {};
+  c.width = kMaxArenaSide;
+  c.height = 2 * kMaxArenaSide;
+  EXPECT_EQ(problem_paths(c), Paths{"/arena/height"});
+  c = {};
+  c.arrivals.lambda = 0;  // no sites: any number of steps is cheap to validate
+  c.steps = kMaxSteps + 1;
+  EXPECT_EQ(problem_paths(c), Paths{"/run/steps"});
+
+  // Through the reader: the file and the JSON pointer.
+  const ConfigRead r = parse_config(R"({"format": "coba-sim-config 1", "arrivals": {"lambda": 1e308}})", "big.json");
+  EXPECT_EQ(r.describe(), "big.json: at /arrivals/lambda: lambda 1e+308 per 10000 steps is too high: at most 100 sites a step "
+                          "(the limit of docs/sim.md)");
+  // The sample configs keep well within.
+  for (const char* name : {"table1.json", "table1-saturated.json"}) {
+    const ConfigRead sample = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/" + name);
+    EXPECT_TRUE(sample.ok()) << sample.describe();
+  }
+}
+
+}  // namespace
+}  // namespace coba::sim

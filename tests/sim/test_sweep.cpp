@@ -2,11 +2,13 @@
 // summaries (mean, sample deviation, 95 % interval), the fingerprint of a run,
 // and parallel_for doing every index once.
 #include <gtest/gtest.h>
+
 #include <rapidcheck/gtest.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <new>
 
 #include "coba/sim/simulation.hpp"
 #include "coba/sim/sweep.hpp"
@@ -117,6 +119,34 @@ RC_GTEST_PROP(Sweep, ParallelForDoesEveryIndexOnce, ()) {
   std::vector<std::atomic<int>> calls(count);
   parallel_for(count, jobs, [&](std::size_t k) { ++calls[k]; });
   for (std::size_t k = 0; k < count; ++k) RC_ASSERT(calls[k].load() == 1);
+}
+
+TEST(Sweep, ParallelForHandsAnExceptionToTheCaller) {
+  // Thrown on a worker thread it once terminated the process (a std::bad_alloc
+  // in `coba sim --runs` became an abort instead of exit 2).
+  for (const unsigned jobs : {1U, 2U, 4U}) {
+    std::atomic<int> done{0};
+    EXPECT_THROW(parallel_for(100, jobs,
+                              [&](std::size_t k) {
+                                if (k == 3) throw std::bad_alloc();
+                                ++done;
+                              }),
+                 std::bad_alloc)
+        << jobs;
+    EXPECT_LT(done.load(), 100) << jobs;
+  }
+}
+
+TEST(Sweep, RunningSummaryEqualsSummarize) {
+  const std::vector<double> values = {3, 1, 4, 1, 5, 9, 2, 6};
+  RunningSummary running;
+  for (const double v : values) running.add(v);
+  const Summary a = running.summary(), b = summarize(values);
+  EXPECT_EQ(a.n, b.n);
+  EXPECT_DOUBLE_EQ(a.mean, b.mean);
+  EXPECT_DOUBLE_EQ(a.stddev, b.stddev);
+  EXPECT_DOUBLE_EQ(a.ci95, b.ci95);
+  EXPECT_EQ(RunningSummary{}.summary().n, 0);
 }
 
 }  // namespace

@@ -15,6 +15,16 @@
 
 namespace coba::sim {
 
+/// The limits validate() enforces (docs/sim.md "Limits"): past them a run
+/// would not end in reasonable time or would not fit in memory, so they are
+/// refused before anything is allocated.
+inline constexpr int kMaxRobots = 1000;                ///< the whole team (radio links: n_r² per step)
+inline constexpr double kMaxArenaSide = 1e6;           ///< arena.width, arena.height
+inline constexpr double kMaxSitesPerStep = 100.0;      ///< arrivals.lambda / arrivals.period
+inline constexpr double kMaxExpectedSites = 100000.0;  ///< lambda × run.steps / period: sites a run keeps
+inline constexpr std::int64_t kMaxSteps = 1000000000;  ///< run.steps (about an hour a run at Table 1)
+inline constexpr int kMaxRuns = 1000000;               ///< `coba sim --runs` (streamed: bounds the time, not memory)
+
 /// The three robot types of §5.1 (Talon, P2AT, Soryu), in Table 1's order.
 inline constexpr int kTypeCount = 3;
 inline constexpr std::array<const char*, kTypeCount> kTypeIds = {"TYPE1", "TYPE2", "TYPE3"};
@@ -84,8 +94,9 @@ struct CoordinationConfig {
   std::int64_t reauction_interval = 50;  ///< steps between auctions of a site nobody could take
 };
 
-/// Invariants: width, height > 0; steps >= 0; each part as documented there;
-/// at least one robot.
+/// Invariants: 0 < width, height <= kMaxArenaSide; 0 <= steps <= kMaxSteps;
+/// each part as documented there; 1 to kMaxRobots robots; at most
+/// kMaxSitesPerStep sites a step and kMaxExpectedSites a run expected.
 struct SimConfig {
   double width = 400.0;
   double height = 400.0;

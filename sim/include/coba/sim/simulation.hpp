@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,8 @@ struct RunResult {
   Trace trace;
 };
 
-/// The `name: value` lines of a run's statistics, in a fixed order.
+/// The `name: value` lines of a run's statistics, in a fixed order; the seed
+/// is not among them (RunResult::seed: a double cannot hold every seed).
 [[nodiscard]] std::vector<std::pair<std::string, double>> stat_items(const RunResult& result);
 
 /// Runs the world and the coordination of config.approach for
@@ -38,5 +40,13 @@ struct RunResult {
 /// results in the order of `seeds`, each identical to its run_simulation.
 [[nodiscard]] std::vector<RunResult> run_many(const SimConfig& config, const std::vector<std::uint64_t>& seeds, std::int64_t steps,
                                               unsigned jobs);
+
+/// Runs `count` simulations, run k with seed `seed_of(k)`, on up to `jobs`
+/// threads, and hands each result to `on_result(k, result)` in the order of
+/// k, as soon as it and every run before it are done; nothing is kept, so
+/// memory does not grow with `count` (a few results wait while an earlier
+/// run is still going). on_result is called on one thread at a time.
+void run_each(const SimConfig& config, std::size_t count, const std::function<std::uint64_t(std::size_t)>& seed_of, std::int64_t steps,
+              unsigned jobs, const std::function<void(std::size_t, const RunResult&)>& on_result);
 
 }  // namespace coba::sim

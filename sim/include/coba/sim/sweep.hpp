@@ -85,12 +85,26 @@ struct Summary {
 };
 [[nodiscard]] Summary summarize(std::span<const double> values);
 
+/// summarize() one value at a time, keeping no values (Welford's running
+/// mean and sum of squared deviations): for many runs streamed.
+class RunningSummary {
+ public:
+  void add(double value);
+  [[nodiscard]] Summary summary() const;
+
+ private:
+  int n_ = 0;
+  double mean_ = 0.0;
+  double squares_ = 0.0;  ///< sum of squared deviations from the mean
+};
+
 /// The two-sided 97.5 % quantile of Student's t with `dof` >= 1 degrees of freedom.
 [[nodiscard]] double student_t975(int dof);
 
 /// Calls work(k) for k = 0..count-1 on up to `jobs` threads (0: one per
 /// core), each k exactly once; the calling thread works too. `work` must be
-/// safe to call concurrently for different k.
+/// safe to call concurrently for different k. If a call throws, no further k
+/// is started and the first exception is rethrown once every thread is done.
 void parallel_for(std::size_t count, unsigned jobs, const std::function<void(std::size_t)>& work);
 
 }  // namespace coba::sim
