@@ -2,8 +2,8 @@
 // maximise CoBA's NCT − NFT (docs/sim.md; the paper's future work, §5.1).
 #include <fmt/format.h>
 #include <iostream>
-#include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -29,7 +29,34 @@ struct TuneCommandOptions {
   std::string out;  ///< the config with the tuned parameters
   std::string csv;  ///< every evaluation
   std::vector<double> mu1_bounds, sigma1_bounds, tau_bounds;  ///< empty or {lower, upper}
+  bool json = false;
 };
+
+nlohmann::json params_json(const sim::AcquaintanceConfig& p) { return {{"mu1", p.mu1}, {"sigma1", p.sigma1}, {"tau", p.tau}}; }
+
+/// The result as one JSON object; nlohmann writes every double with the
+/// digits that read back to it.
+nlohmann::json result_json(const sim::TuneResult& result, const sim::TuneOptions& options, const sim::SimConfig& config) {
+  return {{"status", sim::to_string(result.status)},
+          {"algorithm", sim::to_string(options.algorithm)},
+          {"runs_per_evaluation", options.runs},
+          {"seed", options.seed},
+          {"steps", options.steps},
+          {"start", params_json(config.acquaintance)},
+          {"start_objective", result.start_objective},
+          {"start_standard_error", result.start_standard_error},
+          {"best", params_json(result.best)},
+          {"best_objective", result.best_objective},
+          {"best_standard_error", result.best_standard_error},
+          {"gain", result.best_objective - result.start_objective},
+          {"gain_standard_error", result.gain_standard_error},
+          {"stats",
+           {{"evaluations", result.stats.evaluations},
+            {"memo_hits", result.stats.memo_hits},
+            {"simulated_runs", result.stats.simulated_runs},
+            {"seconds", result.stats.seconds},
+            {"nlopt_result", result.stats.nlopt_result}}}};
+}
 
 /// Shortest round-trip digits: the printed best is exactly what --out writes.
 std::string params_text(const sim::AcquaintanceConfig& p) { return fmt::format("mu1 {} sigma1 {} tau {}", p.mu1, p.sigma1, p.tau); }
@@ -82,18 +109,24 @@ int run_tune(const TuneCommandOptions& opt) {
     return kExitInternal;  // the options were checked: what remains is ours
   }
 
-  std::cout << "status: " << sim::to_string(result.status) << '\n'
-            << "algorithm: " << sim::to_string(options.algorithm) << '\n'
-            << "runs_per_evaluation: " << options.runs << '\n'
-            << "start: " << params_text(config.acquaintance) << '\n'
-            << "start_objective: " << fmt::format("{}", result.start_objective) << '\n'
-            << "start_standard_error: " << fmt::format("{}", result.start_standard_error) << '\n'
-            << "best: " << params_text(result.best) << '\n'
-            << "best_objective: " << fmt::format("{}", result.best_objective) << '\n'
-            << "best_standard_error: " << fmt::format("{}", result.best_standard_error) << '\n'
-            << "gain: " << fmt::format("{}", result.best_objective - result.start_objective) << '\n'
-            << "gain_standard_error: " << fmt::format("{}", result.gain_standard_error) << '\n';
-  for (const auto& [name, value] : sim::stat_items(result.stats)) std::cout << name << ": " << value << '\n';
+  if (opt.json) {
+    std::cout << result_json(result, options, config).dump() << '\n';
+  } else {
+    std::cout << "status: " << sim::to_string(result.status) << '\n'
+              << "algorithm: " << sim::to_string(options.algorithm) << '\n'
+              << "runs_per_evaluation: " << options.runs << '\n'
+              << "seed: " << options.seed << '\n'
+              << "steps: " << options.steps << '\n'
+              << "start: " << params_text(config.acquaintance) << '\n'
+              << "start_objective: " << fmt::format("{}", result.start_objective) << '\n'
+              << "start_standard_error: " << fmt::format("{}", result.start_standard_error) << '\n'
+              << "best: " << params_text(result.best) << '\n'
+              << "best_objective: " << fmt::format("{}", result.best_objective) << '\n'
+              << "best_standard_error: " << fmt::format("{}", result.best_standard_error) << '\n'
+              << "gain: " << fmt::format("{}", result.best_objective - result.start_objective) << '\n'
+              << "gain_standard_error: " << fmt::format("{}", result.gain_standard_error) << '\n';
+    for (const auto& [name, value] : sim::stat_items(result.stats)) std::cout << name << ": " << value << '\n';
+  }
 
   std::string error;
   if (!opt.out.empty()) {
@@ -118,15 +151,16 @@ void add_tune_commands(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "tune", "Fit the acquaintance parameters (mu1, sigma1, tau) that maximise CoBA's NCT - NFT for a scenario (NLopt; docs/sim.md)");
   cmd->add_option("--config", opt->config, "The scenario (JSON, docs/sim.md); its acquaintance parameters are the start point")->required();
-  // Range, not PositiveNumber: its message would quote the largest double.
-  const CLI::Range at_least_one(1, std::numeric_limits<int>::max());
-  cmd->add_option("--runs", opt->runs, "K: runs per evaluation, the same seeds seed, ..., seed+K-1 at every point")
-      ->check(at_least_one)
+  cmd->add_option("--runs", opt->runs,
+                  fmt::format("K: runs per evaluation, at most {}, the same seeds seed, ..., seed+K-1 at every point", sim::kMaxTuneRuns))
+      ->check(CLI::Range(1, sim::kMaxTuneRuns))
       ->capture_default_str();
-  cmd->add_option("--steps", opt->steps, "Steps per run (default: the config's run.steps)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--steps", opt->steps, fmt::format("Steps per run, at most {} (default: the config's run.steps)", sim::kMaxSteps))
+      ->check(CLI::Range(std::int64_t{0}, sim::kMaxSteps));
   cmd->add_option("--seed", opt->seed, "Base seed (default: the config's run.seed)");
-  cmd->add_option("--evaluations", opt->evaluations, "Most objective calls the optimiser may make")
-      ->check(at_least_one)
+  cmd->add_option("--evaluations", opt->evaluations,
+                  fmt::format("Parameter points simulated at most, the start point included (at most {})", sim::kMaxTuneEvaluations))
+      ->check(CLI::Range(1, sim::kMaxTuneEvaluations))
       ->capture_default_str();
   cmd->add_option("--algorithm", opt->algorithm, "bobyqa, cobyla or neldermead (NLopt's LN_*)")->capture_default_str();
   const sim::TuneOptions defaults;
@@ -140,6 +174,7 @@ void add_tune_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--jobs", opt->jobs, "Threads for the runs of an evaluation (0: one per core)")->capture_default_str();
   cmd->add_option("--out", opt->out, "Write the scenario with the best parameters here (a `coba sim --config` input)");
   cmd->add_option("--csv", opt->csv, "Write every evaluation here (CSV)");
+  cmd->add_flag("--json", opt->json, "Print the result as one JSON object (full precision) instead of name: value lines");
   cmd->callback([opt, &exit_code] { exit_code = run_tune(*opt); });
 }
 

@@ -89,10 +89,14 @@ const char* to_string(TuneStatus status) {
 
 std::vector<std::string> check_tune_options(const SimConfig& config, const TuneOptions& options, std::string_view source) {
   std::vector<std::string> out;
-  for (const model::Problem& p : validate(config)) out.push_back(fmt::format("{}: at {}", source, p.describe()));
-  if (options.runs < 1) out.push_back(fmt::format("runs must be >= 1, found {}", options.runs));
-  if (options.steps < 0) out.push_back(fmt::format("steps must be >= 0, found {}", options.steps));
-  if (options.max_evaluations < 1) out.push_back(fmt::format("max evaluations must be >= 1, found {}", options.max_evaluations));
+  SimConfig scenario = config;  // as it will run: the expected number of sites depends on the steps
+  scenario.steps = std::clamp<std::int64_t>(options.steps, 0, kMaxSteps);
+  for (const model::Problem& p : validate(scenario)) out.push_back(fmt::format("{}: at {}", source, p.describe()));
+  if (options.runs < 1 || options.runs > kMaxTuneRuns) out.push_back(fmt::format("runs must be in [1, {}], found {}", kMaxTuneRuns, options.runs));
+  if (options.steps < 0 || options.steps > kMaxSteps) out.push_back(fmt::format("steps must be in [0, {}], found {}", kMaxSteps, options.steps));
+  if (options.max_evaluations < 1 || options.max_evaluations > kMaxTuneEvaluations) {
+    out.push_back(fmt::format("max evaluations must be in [1, {}], found {}", kMaxTuneEvaluations, options.max_evaluations));
+  }
   if (!(options.initial_step > 0.0 && options.initial_step <= 1.0)) {
     out.push_back(fmt::format("initial step must lie in (0, 1], found {}", options.initial_step));
   }
@@ -147,16 +151,25 @@ TuneResult tune_acquaintance(const SimConfig& config, const TuneOptions& options
   // point is evaluated at the config's own values, not at unscale(scale(·)),
   // which may differ in the last bit.
   std::map<std::vector<double>, std::size_t> memo;  // point → index into result.evaluations
+  // max_evaluations bounds the points simulated, the start included: a new
+  // point past it stops the optimiser (NLopt's own count would include the
+  // memo hits and not the start).
+  bool budget_spent = false;
   const auto evaluate = [&](const std::vector<double>& x, const AcquaintanceConfig& params) -> const TuneEvaluation& {
-    const auto [it, fresh] = memo.try_emplace(x, result.evaluations.size());
-    if (fresh) {
-      result.evaluations.push_back(evaluate_acquaintance(config, params, options));
-      result.stats.simulated_runs += options.runs;
-      if (on_evaluation) on_evaluation(result.evaluations.back());
-    } else {
+    if (const auto known = memo.find(x); known != memo.end()) {
       ++result.stats.memo_hits;
+      return result.evaluations[known->second];
     }
-    return result.evaluations[it->second];
+    if (static_cast<int>(result.evaluations.size()) >= options.max_evaluations) {
+      budget_spent = true;
+      throw nlopt::forced_stop();
+    }
+    memo.emplace(x, result.evaluations.size());
+    result.evaluations.push_back(evaluate_acquaintance(config, params, options));
+    ++result.stats.evaluations;
+    result.stats.simulated_runs += options.runs;
+    if (on_evaluation) on_evaluation(result.evaluations.back());
+    return result.evaluations.back();
   };
   std::vector<double> x0 = scale(config.acquaintance, options);
   // The start point, outside the optimiser's count. COBYLA and Nelder-Mead
@@ -168,15 +181,17 @@ TuneResult tune_acquaintance(const SimConfig& config, const TuneOptions& options
   opt.set_lower_bounds(std::vector<double>(kDimensions, 0.0));
   opt.set_upper_bounds(std::vector<double>(kDimensions, 1.0));
   opt.set_initial_step(options.initial_step);
-  opt.set_maxeval(options.max_evaluations);
+  // Only a bound on the memo hits: evaluate() counts the points.
+  opt.set_maxeval(10 * options.max_evaluations + 10);
   // A thousandth of each range: below it the piecewise constant objective
   // rarely changes, and K runs per point make finer steps expensive.
   opt.set_xtol_abs(1e-3);
   std::string objective_error;
   std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& point) {
-    ++result.stats.evaluations;
     try {
       return evaluate(point, unscale(point, options)).objective;
+    } catch (const nlopt::forced_stop&) {
+      throw;
     } catch (const std::exception& e) {
       objective_error = e.what();  // NLopt would keep only "nlopt failure"
       throw nlopt::forced_stop();
@@ -192,6 +207,9 @@ TuneResult tune_acquaintance(const SimConfig& config, const TuneOptions& options
   try {
     const nlopt::result r = opt.optimize(x0, f);
     result.status = r == nlopt::MAXEVAL_REACHED ? TuneStatus::MaxEvaluations : TuneStatus::Converged;
+  } catch (const nlopt::forced_stop&) {
+    result.status = budget_spent ? TuneStatus::MaxEvaluations : TuneStatus::Failed;
+    if (!budget_spent) result.message = objective_error.empty() ? std::string("NLopt: forced stop") : objective_error;
   } catch (const nlopt::roundoff_limited&) {
     // The trust region cannot shrink further on a piecewise constant
     // objective: as good as the optimiser gets, so converged.

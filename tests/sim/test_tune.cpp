@@ -75,10 +75,10 @@ TEST(Tune, BadOptionsFailWithAMessageAndRunNothing) {
   };
   TuneOptions o = short_options();
   o.runs = 0;
-  fails_with(o, c, "runs must be >= 1, found 0");
+  fails_with(o, c, "runs must be in [1, 10000], found 0");
   o = short_options();
   o.max_evaluations = 0;
-  fails_with(o, c, "max evaluations must be >= 1");
+  fails_with(o, c, "max evaluations must be in [1, 1000], found 0");
   o = short_options();
   o.mu1 = {500.0, 100.0};
   fails_with(o, c, "mu1 bounds [500, 100]: expected finite lower < upper");
@@ -97,6 +97,29 @@ TEST(Tune, BadOptionsFailWithAMessageAndRunNothing) {
   SimConfig bad = c;
   bad.comm.mu2 = -1.0;
   fails_with(short_options(), bad, "scenario: at /communication/mu2: must be > 0");
+}
+
+TEST(Tune, SizesBeyondTheLimitsAreRefusedBeforeRunning) {
+  const SimConfig c = poor_communication();
+  const auto refused = [&](const TuneOptions& o, const std::string& needle) {
+    const TuneResult r = tune_acquaintance(c, o);
+    EXPECT_EQ(r.status, TuneStatus::Failed) << needle;
+    EXPECT_NE(r.message.find(needle), std::string::npos) << r.message;
+    EXPECT_EQ(r.stats.simulated_runs, 0);
+  };
+  TuneOptions o = short_options();
+  o.runs = kMaxTuneRuns + 1;
+  refused(o, "runs must be in [1, 10000], found 10001");
+  o = short_options();
+  o.max_evaluations = kMaxTuneEvaluations + 1;
+  refused(o, "max evaluations must be in [1, 1000], found 1001");
+  o = short_options();
+  o.steps = kMaxSteps + 1;
+  refused(o, "steps must be in [0, 1000000000], found 1000000001");
+  // The scenario is checked with the steps it will run: λ = 40 per 10,000 steps over 10⁸ steps is 400,000 sites.
+  o = short_options();
+  o.steps = 100000000;
+  refused(o, "scenario: at /arrivals/lambda: ");
 }
 
 /// NCT − NFT of CoBA run by hand at `params`, seeds o.seed + k.
@@ -175,9 +198,9 @@ TEST(Tune, TheBestIsAtLeastTheStartAndOneOfTheEvaluations) {
       EXPECT_TRUE(within(e.params, o)) << to_string(a) << ": " << e.params.mu1 << " " << e.params.sigma1 << " " << e.params.tau;
       EXPECT_LE(e.objective, r.best_objective);
     }
-    // Memoised: each point once, K runs each; the optimiser's calls include the repeats.
+    // Memoised: each point once, K runs each; the repeats are memo hits.
     EXPECT_EQ(r.stats.simulated_runs, static_cast<std::int64_t>(r.evaluations.size()) * o.runs);
-    EXPECT_EQ(r.stats.evaluations + 1, static_cast<int>(r.evaluations.size()) + r.stats.memo_hits) << to_string(a);
+    EXPECT_EQ(r.stats.evaluations, static_cast<int>(r.evaluations.size())) << to_string(a);
     EXPECT_LE(r.stats.evaluations, o.max_evaluations);
     EXPECT_FALSE(r.stats.nlopt_result.empty());
   }
@@ -187,15 +210,33 @@ TEST(Tune, TheOptimiserStartsAtTheStartPointWhichIsAMemoHit) {
   // (BOBYQA instead moves a start closer than its initial step to a bound: σ₁ = 20 here.)
   TuneOptions o = short_options();
   o.algorithm = TuneAlgorithm::NelderMead;
-  o.max_evaluations = 1;
+  o.max_evaluations = 1;  // the start point alone
   const TuneResult r = tune_acquaintance(poor_communication(), o);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.status, TuneStatus::MaxEvaluations);
-  EXPECT_EQ(r.stats.nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_EQ(r.stats.nlopt_result, "FORCED_STOP");  // stopped at its first new point
   EXPECT_EQ(r.stats.evaluations, 1);
   EXPECT_EQ(r.stats.memo_hits, 1);  // its first call was the start point again: no new runs
   EXPECT_EQ(r.evaluations.size(), 1U);
   EXPECT_EQ(r.gain_standard_error, 0.0);
+}
+
+TEST(Tune, MaxEvaluationsIsTheExactNumberOfPointsSimulated) {
+  // The start point is one of them: --evaluations 3 once simulated four
+  // points with BOBYQA (the start, then three of the optimiser's).
+  for (const TuneAlgorithm a : {TuneAlgorithm::Bobyqa, TuneAlgorithm::Cobyla, TuneAlgorithm::NelderMead}) {
+    TuneOptions o = short_options();
+    o.algorithm = a;
+    o.max_evaluations = 3;
+    int reported = 0;
+    const TuneResult r = tune_acquaintance(poor_communication(), o, [&](const TuneEvaluation&) { ++reported; });
+    ASSERT_TRUE(r.ok()) << to_string(a) << ": " << r.message;
+    EXPECT_EQ(r.status, TuneStatus::MaxEvaluations) << to_string(a);
+    EXPECT_EQ(reported, 3) << to_string(a);
+    EXPECT_EQ(r.evaluations.size(), 3U) << to_string(a);
+    EXPECT_EQ(r.stats.evaluations, 3) << to_string(a);
+    EXPECT_EQ(r.stats.simulated_runs, 3 * o.runs) << to_string(a);
+  }
 }
 
 TEST(Tune, AWholeTuneIsDeterministic) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "coba/sim/config.hpp"
@@ -99,6 +100,45 @@ TEST(TuneCli, PrintsStartBestAndStatsAndWritesTheTunedConfig) {
   for (const char* name : {"best", "best_objective", "start_objective", "gain_standard_error", "evaluations", "nlopt_result"}) {
     EXPECT_EQ(line_value(again.output, name), line_value(r.output, name)) << name;
   }
+}
+
+TEST(TuneCli, EvaluationsIsTheExactNumberOfPointsSimulated) {
+  // `--evaluations 3` once simulated four points (the start was not counted).
+  const CommandRun r = run("--config " + scenario_file() + " --runs 2 --steps 1500 --evaluations 3 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "coba tune: evaluation 2: ")) << r.err;
+  EXPECT_FALSE(contains(r.err, "coba tune: evaluation 3: ")) << r.err;
+  EXPECT_EQ(line_value(r.output, "evaluations"), "3");
+  EXPECT_EQ(line_value(r.output, "simulated_runs"), "6");
+  EXPECT_EQ(line_value(r.output, "status"), "max-evaluations");
+}
+
+TEST(TuneCli, JsonGivesTheFittedParametersAndObjectiveAtFullPrecision) {
+  const std::string args = "--config " + scenario_file() + " --runs 2 --steps 1500 --evaluations 4 --jobs 2 --seed 12345678901234567";
+  const CommandRun text = run(args);
+  const CommandRun r = run(args + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.output);
+  EXPECT_EQ(doc.at("seed").get<std::uint64_t>(), 12345678901234567ULL);  // an integer, as in the text
+  EXPECT_EQ(line_value(text.output, "seed"), "12345678901234567");
+  EXPECT_EQ(doc.at("status"), line_value(text.output, "status"));
+  EXPECT_EQ(doc.at("runs_per_evaluation"), 2);
+  EXPECT_EQ(doc.at("start").at("mu1"), 300.0);
+  // The best point and objectives are the text's to the last digit (shortest round-trip digits there).
+  const nlohmann::json& best = doc.at("best");
+  std::istringstream printed(line_value(text.output, "best"));  // "mu1 X sigma1 Y tau Z"
+  std::string word;
+  double mu1 = 0.0, sigma1 = 0.0, tau = 0.0;
+  printed >> word >> mu1 >> word >> sigma1 >> word >> tau;
+  EXPECT_EQ(best.at("mu1").get<double>(), mu1);
+  EXPECT_EQ(best.at("sigma1").get<double>(), sigma1);
+  EXPECT_EQ(best.at("tau").get<double>(), tau);
+  for (const char* name : {"best_objective", "start_objective", "gain", "gain_standard_error", "best_standard_error"}) {
+    EXPECT_EQ(doc.at(name).get<double>(), std::stod(line_value(text.output, name))) << name;
+  }
+  EXPECT_EQ(doc.at("stats").at("evaluations"), 4);
+  EXPECT_EQ(doc.at("stats").at("simulated_runs"), 8);
+  EXPECT_TRUE(doc.at("stats").contains("nlopt_result"));
 }
 
 TEST(TuneCli, BadInputNamesTheProblem) {

@@ -32,8 +32,13 @@ struct ParameterBounds {
   double upper = 1.0;
 };
 
-/// Invariants (tune() checks them and fails otherwise): runs >= 1; steps >= 0;
-/// max_evaluations >= 1; 0 < initial_step <= 1; every bounds as
+/// The limits of TuneOptions (docs/sim.md "Limits"): every evaluation keeps
+/// its K objectives, and K runs are held at once.
+inline constexpr int kMaxTuneRuns = 10000;
+inline constexpr int kMaxTuneEvaluations = 1000;
+
+/// Invariants (tune() checks them and fails otherwise): 1 <= runs <=
+/// kMaxTuneRuns; 0 <= steps <= kMaxSteps; 1 <= max_evaluations <= kMaxTuneEvaluations; 0 < initial_step <= 1; every bounds as
 /// ParameterBounds says, and every point of the box passes validate():
 /// mu1.lower > 0, sigma1.lower > 0, 0 < tau.lower < tau.upper < 1. The start
 /// point is the scenario's own acquaintance parameters, which must lie in the
@@ -45,7 +50,7 @@ struct TuneOptions {
   std::uint64_t seed = 1;      ///< the base seed of the K runs
   std::int64_t steps = 100000;  ///< steps per run
   unsigned jobs = 0;           ///< threads for the K runs (0: one per core)
-  int max_evaluations = 40;    ///< objective calls the optimiser may make (memoised ones count)
+  int max_evaluations = 40;    ///< parameter points simulated at most, the start point included (memo hits cost none)
   TuneAlgorithm algorithm = TuneAlgorithm::Bobyqa;
   ParameterBounds mu1{20.0, 1000.0};
   ParameterBounds sigma1{1.0, 200.0};
@@ -74,13 +79,13 @@ struct TuneEvaluation {
 };
 
 /// Counters of one tune, printed `name: value` (stat_items).
-/// Invariant: simulated_runs == distinct points evaluated × K.
+/// Invariant: simulated_runs == evaluations × K; evaluations <= max_evaluations.
 struct TuneStats {
-  int evaluations = 0;            ///< objective calls by the optimiser
-  int memo_hits = 0;              ///< of them, at a point already evaluated (no new runs)
+  int evaluations = 0;            ///< distinct points simulated, the start included
+  int memo_hits = 0;              ///< optimiser calls at a point already evaluated (no new runs)
   std::int64_t simulated_runs = 0;
   double seconds = 0.0;           ///< wall time
-  std::string nlopt_result;       ///< NLopt's return code, e.g. "XTOL_REACHED"; empty if it never ran
+  std::string nlopt_result;       ///< NLopt's return code, e.g. "XTOL_REACHED" ("FORCED_STOP": max_evaluations reached); empty if it never ran
 };
 
 /// How a tune ended. MaxEvaluations: stopped by max_evaluations before its
