@@ -5,10 +5,10 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include "coba/commands.hpp"
 #include "coba/gap_study.hpp"
+#include "coba/progress.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/verify/check.hpp"
@@ -86,7 +86,7 @@ int run_gap(const GapCommandOptions& opt) {
   const MethodSpec exact{"exact", std::nullopt};
   std::vector<MethodSpec> all = methods;
   all.push_back(exact);
-  const bool progress = opt.progress || isatty(STDERR_FILENO) != 0;
+  const bool progress = show_progress(opt.progress);
 
   std::vector<StudyRow> rows;
   std::vector<Misbehaviour> bugs;

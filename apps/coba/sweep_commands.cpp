@@ -4,6 +4,7 @@
 // where it stopped: a file whose fingerprint matches is reused, any other
 // run is computed (in parallel). Then one CSV and one PNG per figure.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,9 +17,11 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <tuple>
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/progress.hpp"
 #include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/sweep.hpp"
@@ -37,6 +40,7 @@ struct SweepCommandOptions {
   std::string out = "sweep";
   unsigned jobs = 0;
   bool no_plot = false;
+  bool progress = false;  ///< draw the bar even when stderr is not a terminal
 };
 
 /// Counters of one sweep, printed `name: value`.
@@ -97,16 +101,19 @@ std::string duration_text(double seconds) {
   return s >= 60 ? fmt::format("{}m{:02}s", s / 60, s % 60) : fmt::format("{}s", s);
 }
 
-/// "[#####.....] 12/40 runs" on stderr, redrawn in place.
+/// "[#####.....] 12/40 runs" on stderr, redrawn in place; drawn only when
+/// `shown` (show_progress()), timing the runs either way.
 class Progress {
  public:
-  Progress(std::size_t total, std::size_t reused) : total_(total), done_(reused), reused_(reused), start_(std::chrono::steady_clock::now()) {}
+  Progress(std::size_t total, std::size_t reused, bool shown)
+      : total_(total), done_(reused), reused_(reused), shown_(shown), start_(std::chrono::steady_clock::now()) {}
   void tick() {
     const std::lock_guard lock(mutex_);
     ++done_;
     draw();
   }
   void draw() const {
+    if (!shown_) return;
     constexpr int kWidth = 30;
     const double fraction = total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
     const auto filled = static_cast<int>(fraction * kWidth);
@@ -121,6 +128,7 @@ class Progress {
 
  private:
   std::size_t total_, done_, reused_;
+  bool shown_;
   std::chrono::steady_clock::time_point start_;
   mutable std::mutex mutex_;
 };
@@ -163,7 +171,9 @@ std::string gnuplot_quote(const std::string& s) {
 
 /// A gnuplot script that reads the CSV and draws NCT and NFT side by side,
 /// mean ± one standard deviation per approach (as the paper's figures).
-std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::path& png) {
+/// `all_zero[c]`: every value of panel c (NCT, NFT) is 0, so [0:*] would be
+/// an empty range (gnuplot warns and widens it): the panel gets [0:1].
+std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::path& png, const std::array<bool, 2>& all_zero) {
   std::string xtics;
   for (const sim::SweepPoint& p : f.points) xtics += fmt::format("{}{} {}", xtics.empty() ? "" : ", ", gnuplot_quote(p.label), p.x);
   std::string s = fmt::format(
@@ -180,8 +190,9 @@ std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::p
     x_max = std::max(x_max, p.x);
   }
   const double dodge = 0.015 * std::max(x_max - x_min, 1.0);
-  for (const auto& [column, name] : {std::pair{9, "NCT (completed sites)"}, std::pair{12, "NFT (failed sites)"}}) {
-    s += fmt::format("set xlabel {}\nset ylabel {}\nset yrange [0:*]\nplot ", gnuplot_quote(xlabel), gnuplot_quote(std::string(name) + ", mean ± sd"));
+  for (const auto& [column, name, zero] : {std::tuple{9, "NCT (completed sites)", all_zero[0]}, std::tuple{12, "NFT (failed sites)", all_zero[1]}}) {
+    s += fmt::format("set xlabel {}\nset ylabel {}\nset yrange [0:{}]\nplot ", gnuplot_quote(xlabel), gnuplot_quote(std::string(name) + ", mean ± sd"),
+                     zero ? "1" : "*");
     for (std::size_t k = 0; k < f.approaches.size(); ++k) {
       const std::string a = sim::to_string(f.approaches[k]);
       const double shift = dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(f.approaches.size() - 1));
@@ -195,12 +206,38 @@ std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::p
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+/// gnuplot on `script`; its messages (warnings included) are shown only when it fails.
+bool run_gnuplot(const fs::path& script) {
+  const fs::path log = script.string() + ".log";
+  const std::string command = "gnuplot " + gnuplot_quote(script.string()) + " >" + gnuplot_quote(log.string()) + " 2>&1";
+  const bool drawn = std::system(command.c_str()) == 0;
+  if (!drawn) {
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) std::cerr << "gnuplot: " << line << '\n';
+  }
+  std::error_code ec;
+  fs::remove(log, ec);
+  return drawn;
+}
+
+/// Whether every run of figure `fig` has NCT 0, and NFT 0: a panel to draw on [0:1].
+std::array<bool, 2> all_zero(const std::vector<Job>& jobs, const std::vector<sim::SweepRunResult>& results, std::size_t fig) {
+  std::array<bool, 2> zero{true, true};
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    if (jobs[k].figure != fig) continue;
+    zero[0] = zero[0] && results[k].nct == 0;
+    zero[1] = zero[1] && results[k].nft == 0;
+  }
+  return zero;
+}
+
 int run_sweep(const SweepCommandOptions& opt) {
   const std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sweep");
   if (!loaded) return kExitBadInput;
-  const sim::SimConfig& base = *loaded;
+  sim::SimConfig base = *loaded;
   const std::int64_t steps = opt.steps.value_or(base.steps);
   const std::uint64_t seed = opt.seed.value_or(base.seed);
+  base.steps = steps;  // validated below with the steps that will run (λ × steps bounds the sites)
   std::vector<sim::Figure> figures;
   for (const int n : opt.figures) {
     std::optional<sim::Figure> f = sim::make_figure(n, base);
@@ -210,7 +247,8 @@ int run_sweep(const SweepCommandOptions& opt) {
     }
     for (const sim::SweepPoint& p : f->points) {
       if (const auto problems = sim::validate(p.config); !problems.empty()) {
-        std::cerr << "coba sweep: figure " << n << ", point " << p.label << ": " << problems[0].describe() << '\n';
+        std::cerr << "coba sweep: " << (opt.config.empty() ? std::string("the default config") : opt.config) << ": figure " << n << ", point "
+                  << p.label << ": at " << problems[0].describe() << '\n';
         return kExitBadInput;
       }
     }
@@ -244,7 +282,7 @@ int run_sweep(const SweepCommandOptions& opt) {
       missing.push_back(k);
     }
   }
-  Progress progress(jobs.size(), stats.runs_reused);
+  Progress progress(jobs.size(), stats.runs_reused, show_progress(opt.progress));
   progress.draw();
   std::mutex error_mutex;
   std::string write_error;
@@ -258,7 +296,7 @@ int run_sweep(const SweepCommandOptions& opt) {
     }
     progress.tick();
   });
-  std::cerr << '\n';
+  if (show_progress(opt.progress)) std::cerr << '\n';
   stats.runs_computed = missing.size();
   stats.seconds = progress.seconds();
   if (!write_error.empty()) {
@@ -276,15 +314,14 @@ int run_sweep(const SweepCommandOptions& opt) {
     const fs::path script = out / fmt::format("fig{}.gp", f.number);
     const fs::path partial = out / fmt::format("fig{}.png.part", f.number);
     std::string error;
-    if (!write_file_atomically(csv.string(), figure_csv(f, jobs, results, i), error) || !write_file_atomically(script.string(), figure_script(f, csv, partial), error)) {
+    if (!write_file_atomically(csv.string(), figure_csv(f, jobs, results, i), error) || !write_file_atomically(script.string(), figure_script(f, csv, partial, all_zero(jobs, results, i)), error)) {
       std::cerr << "coba sweep: " << error << '\n';
       return kExitBadInput;
     }
     std::cout << "csv: " << csv.string() << '\n';
     if (!plot) continue;
     // gnuplot draws into a partial file, renamed over the PNG once complete.
-    const std::string command = "gnuplot " + gnuplot_quote(script.string()) + " 2>&1";
-    const bool drawn = std::system(command.c_str()) == 0;
+    const bool drawn = run_gnuplot(script);
     if (drawn) fs::rename(partial, png, ec);
     if (!drawn || ec) {
       std::cerr << "coba sweep: gnuplot failed on " << script.string() << (ec ? ": " + ec.message() : "") << '\n';
@@ -293,7 +330,7 @@ int run_sweep(const SweepCommandOptions& opt) {
     }
     std::cout << "png: " << png.string() << '\n';
   }
-  std::cout << "runs_total: " << stats.runs_total << "\nruns_reused: " << stats.runs_reused << "\nruns_computed: " << stats.runs_computed
+  std::cout << "seed: " << seed << "\nsteps: " << steps << "\nruns_total: " << stats.runs_total << "\nruns_reused: " << stats.runs_reused << "\nruns_computed: " << stats.runs_computed
             << "\nseconds: " << fmt::format("{:.1f}", stats.seconds) << '\n';
   return code;
 }
@@ -306,13 +343,17 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--figure", opt->figures, "Figure(s): 5 (n_r), 6 (lambda), 7 (mu2), 8 (composition), 9 (mu1); comma-separated or repeated")
       ->required()
       ->delimiter(',');
-  cmd->add_option("--runs", opt->runs, "Runs per point and approach (seeds seed, seed+1, ...)")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--steps", opt->steps, "Steps per run (default: the config's run.steps, 100000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--runs", opt->runs, fmt::format("Runs per point and approach, at most {} (seeds seed, seed+1, ...)", sim::kMaxSweepRuns))
+      ->check(CLI::Range(1, sim::kMaxSweepRuns))
+      ->capture_default_str();
+  cmd->add_option("--steps", opt->steps, fmt::format("Steps per run, at most {} (default: the config's run.steps, 100000)", sim::kMaxSteps))
+      ->check(CLI::Range(std::int64_t{1}, sim::kMaxSteps));
   cmd->add_option("--seed", opt->seed, "Base seed (default: the config's run.seed)");
   cmd->add_option("--config", opt->config, "Base config (docs/sim.md); default: Table 1");
   cmd->add_option("--out", opt->out, "Output folder (results are reused from it)")->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--no-plot", opt->no_plot, "Write the CSV and the gnuplot script, not the PNG");
+  cmd->add_flag("--progress", opt->progress, "Show the progress bar even when stderr is not a terminal");
   cmd->callback([opt, &exit_code] { exit_code = run_sweep(*opt); });
 }
 

@@ -46,11 +46,11 @@ const std::string kTiny = " --runs 2 --steps 3000 --jobs 2 --no-plot --out ";
 
 TEST(SweepCli, WritesOneCsvRowPerPointAndApproach) {
   const fs::path dir = fresh("rows");
-  const CommandRun r = sweep("--figure 8,9" + kTiny + dir.string());
+  const CommandRun r = sweep("--figure 8,9 --progress" + kTiny + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(contains(r.output, "runs_total: 58\n")) << r.output;  // 8 points x 3 approaches x 2 + 5 x 1 x 2
   EXPECT_TRUE(contains(r.output, "runs_computed: 58\n")) << r.output;
-  EXPECT_TRUE(contains(r.err, "58/58 runs")) << r.err;  // the progress bar
+  EXPECT_TRUE(contains(r.err, "58/58 runs")) << r.err;  // the progress bar, asked for
 
   const auto rows = lines(slurp(dir / "fig8.csv"));
   ASSERT_EQ(rows.size(), 1U + 8U * 3U);
@@ -91,11 +91,46 @@ TEST(SweepCli, ResumesOnlyWhatIsMissingWithTheSameNumbers) {
   EXPECT_TRUE(contains(other.output, "runs_reused: 0\n")) << other.output;
 }
 
+TEST(SweepCli, DrawsNoProgressBarIntoAPipeOrAFile) {
+  // stderr is a file here, as in a log or `2>&1 | tee`: no "\r" redraws.
+  const fs::path dir = fresh("quiet");
+  const CommandRun r = sweep("--figure 9 --runs 1 --steps 200 --jobs 2 --no-plot --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "\r")) << r.err;
+  EXPECT_FALSE(contains(r.err, "runs (")) << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(SweepCli, PrintsTheSeedAsAnInteger) {
+  const fs::path dir = fresh("seed");
+  const CommandRun r = sweep("--figure 9 --runs 1 --steps 100 --jobs 2 --no-plot --seed 12345678901234567 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.output, "seed: 12345678901234567\n")) << r.output;
+}
+
+TEST(SweepCli, SizesBeyondTheLimitsAreRefused) {
+  const fs::path dir = fresh("limits");
+  const CommandRun runs = sweep("--figure 9 --runs 10001 --out " + dir.string());
+  EXPECT_EQ(runs.code, 2);
+  EXPECT_TRUE(contains(runs.err, "--runs")) << runs.err;
+  const CommandRun steps = sweep("--figure 9 --steps 1000000001 --out " + dir.string());
+  EXPECT_EQ(steps.code, 2);
+  EXPECT_TRUE(contains(steps.err, "--steps")) << steps.err;
+  // Figure 6 at λ = 10 per 10,000 steps over 10⁹ steps: a million sites a run.
+  const CommandRun sites = sweep("--figure 6 --steps 1000000000 --out " + dir.string());
+  EXPECT_EQ(sites.code, 2);
+  EXPECT_TRUE(contains(sites.err, "at /arrivals/lambda: ")) << sites.err;
+}
+
 TEST(SweepCli, DrawsThePngWithGnuplot) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed (scripts/setup.sh installs it)";
   const fs::path dir = fresh("png");
+  // 300 steps: hardly a site fails, so every NFT is 0 (once gnuplot's "empty y range" warning).
   const CommandRun r = sweep("--figure 9 --runs 2 --steps 300 --jobs 2 --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err << r.output;
+  EXPECT_FALSE(contains(r.output + r.err, "arning")) << r.output << r.err;
+  EXPECT_FALSE(contains(r.output + r.err, "empty y range")) << r.output << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fig9.gp.log"));
   const std::string png = slurp(dir / "fig9.png");
   ASSERT_GT(png.size(), 1000U);
   EXPECT_EQ(png.substr(1, 3), "PNG");

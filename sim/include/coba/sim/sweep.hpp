@@ -66,6 +66,10 @@ struct SweepRunResult {
 /// Runs `run` of `figure` for `steps` steps from base seed `seed`.
 [[nodiscard]] SweepRunResult run_sweep_point(const Figure& figure, const SweepRun& run, std::int64_t steps, std::uint64_t seed);
 
+/// The most runs per point and approach of a sweep (docs/sim.md "Limits"):
+/// each run is a result file and a job in memory.
+inline constexpr int kMaxSweepRuns = 10000;
+
 /// Every run of a figure, point-major, then approach, then run index.
 [[nodiscard]] std::vector<SweepRun> sweep_runs(const Figure& figure, int runs);
 
