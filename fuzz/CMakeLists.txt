@@ -11,17 +11,20 @@ endif()
 
 set(COBA_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # Coverage feedback and the sanitizers inside the libraries under test (and
-# those they link: proofs/ uses verify/).
-foreach(lib coba_temporal coba_model coba_verify coba_proofs)
+# those they link: proofs/ uses verify/; sim/ holds the sim config reader).
+foreach(lib coba_temporal coba_model coba_verify coba_proofs coba_sim)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${COBA_FUZZ_SANITIZERS})
   endif()
 endforeach()
 
-set(COBA_FUZZ_TARGETS instance allocation gqr temporal_json proof CACHE INTERNAL "")
+set(COBA_FUZZ_TARGETS instance allocation gqr temporal_json proof sim_config CACHE INTERNAL "")
 foreach(name IN LISTS COBA_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE coba::model coba::proofs coba::temporal nlohmann_json::nlohmann_json)
+  if(name STREQUAL "sim_config")
+    target_link_libraries(fuzz_${name} PRIVATE coba::sim)
+  endif()
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${COBA_FUZZ_SANITIZERS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${COBA_FUZZ_SANITIZERS})
   coba_warnings(fuzz_${name})

@@ -6,7 +6,7 @@
 # tests/fuzz/) and the script exits 1 with the command that reruns it.
 #   scripts/fuzz.sh [--seconds N] [--target NAME]... [--build-dir DIR]
 #     --seconds N  fuzzing time per target (default 20)
-#     --target     only this target (repeatable): instance allocation gqr temporal_json proof
+#     --target     only this target (repeatable): instance allocation gqr temporal_json proof sim_config
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: --seconds needs a whole number" >&2; exit 2 ;; esac
-all_targets=(instance allocation gqr temporal_json proof)
+all_targets=(instance allocation gqr temporal_json proof sim_config)
 [ ${#targets[@]} -gt 0 ] || targets=("${all_targets[@]}")
 
 # The seeds of each target (files, or folders taken whole): the same as
@@ -34,6 +34,7 @@ seeds() {
     gqr) echo "$root/data/temporal $root/tests/data/temporal $root/tests/regress/temporal" ;;
     temporal_json) echo "$root/tests/data/temporal" ;;
     proof) echo "$root/fuzz/seeds/proof" ;;
+    sim_config) echo "$root/fuzz/seeds/sim_config $root/data/paper/table1.json $root/data/paper/table1-saturated.json" ;;
     *) echo "fuzz.sh: unknown target $1 (expected one of: ${all_targets[*]})" >&2; exit 2 ;;
   esac
 }
