@@ -572,7 +572,8 @@ class Chart {
   }
 
   /// An early start: a red tick across the bar at the earliest start its
-  /// bid or reserve allows (the violation's time point), labelled below it.
+  /// bid or reserve allows (the violation's time point), a marker above it,
+  /// the time in its tooltip (and on the violation's dashed line).
   void draw_earliest_starts(const Bar& b, double top) {
     for (const int k : b.violations) {
       const Violation& v = report_.violations[static_cast<std::size_t>(k - 1)];
