@@ -186,6 +186,15 @@ TEST(GapCli, SizesBeyondTheLimitsAreRefusedBeforeAllocating) {
   EXPECT_NE(help.output.find("at most 1000"), std::string::npos) << help.output;
 }
 
+TEST(GapCli, PrintsSeedsAsIntegers) {
+  // As sim, tune and sweep do: a seed printed as 1.2345678901234568e+16 would replay another instance.
+  const std::string csv = (scratch() / "seeds.csv").string();
+  const CommandRun r = run("gap --count 2 --seed 12345678901234567 --robots 3 --max-nodes 6 --methods greedy --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("seeds 12345678901234567..12345678901234568;"), std::string::npos) << r.output;
+  EXPECT_NE(read(csv).find("\n12345678901234568,greedy,"), std::string::npos) << read(csv);
+}
+
 TEST(GapCli, TableHeadersAreOneTokenEach) {
   // So that `column -t` or a spreadsheet splits the table as it is aligned.
   const CommandRun r = run("gap --count 2 --seed 3 --robots 4 --max-nodes 10 --methods greedy");
