@@ -5,10 +5,12 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
+#include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/options.hpp"
 #include "coba/gap_study.hpp"
+#include "coba/progress.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/verify/check.hpp"
@@ -68,6 +70,12 @@ int run_gap(const GapCommandOptions& opt) {
     std::cerr << "coba gap: " << bad << '\n';
     return kExitBadInput;
   }
+  // Opened now: an unwritable --csv or --plot fails before the study, not after it.
+  OpenedOutputs outputs = open_outputs({}, {opt.csv, opt.plot});
+  if (!outputs.ok()) {
+    std::cerr << "coba gap: " << outputs.error << '\n';
+    return kExitBadInput;
+  }
   std::vector<MethodSpec> methods;
   std::stringstream list(opt.methods);
   for (std::string name; std::getline(list, name, ',');) {
@@ -86,7 +94,7 @@ int run_gap(const GapCommandOptions& opt) {
   const MethodSpec exact{"exact", std::nullopt};
   std::vector<MethodSpec> all = methods;
   all.push_back(exact);
-  const bool progress = opt.progress || isatty(STDERR_FILENO) != 0;
+  const bool progress = show_progress(opt.progress);
 
   std::vector<StudyRow> rows;
   std::vector<Misbehaviour> bugs;
@@ -143,11 +151,11 @@ int run_gap(const GapCommandOptions& opt) {
              exact_unallocatable, exact_limit);
   write_table(std::cout, summaries);
   bool files_ok = true;
-  if (!opt.csv.empty()) files_ok &= write_output(opt.csv, "CSV", [&](std::ostream& o) { write_csv(o, rows); });
-  if (!opt.plot.empty()) {
+  if (outputs.files[0] != nullptr) files_ok &= finish_output(*outputs.files[0], [&](std::ostream& o) { write_csv(o, rows); });
+  if (outputs.files[1] != nullptr) {
     const std::string title = fmt::format("Optimality gap on {} instances (seed {}, {} with an optimum)", opt.count,
                                           opt.generate.seed, exact_optimal);
-    files_ok &= write_output(opt.plot, "plot", [&](std::ostream& o) { write_gap_svg(o, summaries, title); });
+    files_ok &= finish_output(*outputs.files[1], [&](std::ostream& o) { write_gap_svg(o, summaries, title); });
   }
   if (!files_ok) return kExitBadInput;
   if (bugs.empty()) return kExitOk;
@@ -181,13 +189,13 @@ void add_gap_commands(CLI::App& app, int& exit_code) {
              "2 bad input");
   add_generate_options(*cmd, opt->generate);
   cmd->add_option("--count", opt->count, fmt::format("Number of instances, at most {} (instance k uses seed + k)", kMaxGapCount))
-      ->check(CLI::Range(1, kMaxGapCount))
+      ->check(between(1, kMaxGapCount))
       ->capture_default_str();
   cmd->add_option("--methods", opt->methods, "Comma-separated heuristics (the exact solver always runs)")->capture_default_str();
   cmd->add_option("--csv", opt->csv, "Write one row per instance and method");
   cmd->add_option("--plot", opt->plot, "Write the gap distribution per method as SVG (empirical CDF)");
   cmd->add_option("--time-limit", opt->time_limit, "Seconds per exact solve (0: none); stopped instances have no optimum")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   cmd->add_option("--regress-dir", opt->regress_dir, "Folder for shrunk instances a method misbehaves on")
       ->capture_default_str();
   cmd->add_flag("--progress", opt->progress, "Show the progress bar even when stderr is not a terminal");

@@ -93,7 +93,7 @@ const std::vector<Row>& rows() {
       {"temporal_second_search_inf", "temporal solve --second-search inf " + kGqr, 2, {"--second-search: expected a number >= 0, got inf"}},
       {"temporal_gen_label_size_nan", "temporal gen -l nan", 2, {"--label-size: expected a number from 1 to 13, got nan"}},
       {"gen_count_zero", "gen --count 0", 2, {"--count: expected a number >= 1, got 0"}},
-      {"sim_runs_zero", "sim --runs 0", 2, {"--runs: expected a number >= 1, got 0"}},
+      {"sim_runs_zero", "sim --runs 0", 2, {"--runs: expected a number from 1 to 1000000, got 0"}},
       // --- usage: unknown commands and options named, with a suggestion ---
       {"unknown_command_suggested", "verfy x", 2, {"coba: unknown command \"verfy\"; did you mean \"verify\"?"}},
       {"unknown_subcommand_suggested", "temporal slove x", 2, {"coba: unknown command \"temporal slove\"; did you mean \"temporal solve\"?"}},

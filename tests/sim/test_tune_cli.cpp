@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "coba/sim/config.hpp"
@@ -71,14 +72,15 @@ TEST(TuneCli, PrintsStartBestAndStatsAndWritesTheTunedConfig) {
   const coba::sim::ConfigRead tuned = coba::sim::read_config_file(out.string());
   ASSERT_TRUE(tuned.ok()) << tuned.describe();
   const coba::sim::AcquaintanceConfig& a = tuned.config.acquaintance;
-  std::istringstream best(line_value(r.output, "best"));  // "mu1 X sigma1 Y tau Z", shortest round-trip digits
+  // "mu1 X sigma1 Y tau Z" for people: within half the report's resolution (1e-6); --json has every digit.
+  std::istringstream best(line_value(r.output, "best"));
   std::string mu1, sigma1, tau;
   double mu1_value = 0.0, sigma1_value = 0.0, tau_value = 0.0;
   best >> mu1 >> mu1_value >> sigma1 >> sigma1_value >> tau >> tau_value;
   EXPECT_EQ(mu1 + sigma1 + tau, "mu1sigma1tau");
-  EXPECT_EQ(a.mu1, mu1_value);
-  EXPECT_EQ(a.sigma1, sigma1_value);
-  EXPECT_EQ(a.tau, tau_value);
+  EXPECT_NEAR(a.mu1, mu1_value, 5e-7);
+  EXPECT_NEAR(a.sigma1, sigma1_value, 5e-7);
+  EXPECT_NEAR(a.tau, tau_value, 5e-7);
   EXPECT_EQ(tuned.config.comm.mu2, 60.0);
   EXPECT_EQ(tuned.config.steps, 3000);
   EXPECT_EQ(coba::testing::run_command(std::string(COBA_EXE) + " sim --steps 50 --config " + out.string(), coba::testing::Stderr::Discarded).code, 0);
@@ -101,6 +103,45 @@ TEST(TuneCli, PrintsStartBestAndStatsAndWritesTheTunedConfig) {
   }
 }
 
+TEST(TuneCli, EvaluationsIsTheExactNumberOfPointsSimulated) {
+  // `--evaluations 3` once simulated four points (the start was not counted).
+  const CommandRun r = run("--config " + scenario_file() + " --runs 2 --steps 1500 --evaluations 3 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "coba tune: evaluation 2: ")) << r.err;
+  EXPECT_FALSE(contains(r.err, "coba tune: evaluation 3: ")) << r.err;
+  EXPECT_EQ(line_value(r.output, "evaluations"), "3");
+  EXPECT_EQ(line_value(r.output, "simulated_runs"), "6");
+  EXPECT_EQ(line_value(r.output, "status"), "max-evaluations");
+}
+
+TEST(TuneCli, JsonGivesTheFittedParametersAndObjectiveAtFullPrecision) {
+  const std::string args = "--config " + scenario_file() + " --runs 2 --steps 1500 --evaluations 4 --jobs 2 --seed 12345678901234567";
+  const CommandRun text = run(args);
+  const CommandRun r = run(args + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.output);
+  EXPECT_EQ(doc.at("seed").get<std::uint64_t>(), 12345678901234567ULL);  // an integer, as in the text
+  EXPECT_EQ(line_value(text.output, "seed"), "12345678901234567");
+  EXPECT_EQ(doc.at("status"), line_value(text.output, "status"));
+  EXPECT_EQ(doc.at("runs_per_evaluation"), 2);
+  EXPECT_EQ(doc.at("start").at("mu1"), 300.0);
+  // The best point and objectives are the text's to the last digit (shortest round-trip digits there).
+  const nlohmann::json& best = doc.at("best");
+  std::istringstream printed(line_value(text.output, "best"));  // "mu1 X sigma1 Y tau Z"
+  std::string word;
+  double mu1 = 0.0, sigma1 = 0.0, tau = 0.0;
+  printed >> word >> mu1 >> word >> sigma1 >> word >> tau;
+  EXPECT_EQ(best.at("mu1").get<double>(), mu1);
+  EXPECT_EQ(best.at("sigma1").get<double>(), sigma1);
+  EXPECT_EQ(best.at("tau").get<double>(), tau);
+  for (const char* name : {"best_objective", "start_objective", "gain", "gain_standard_error", "best_standard_error"}) {
+    EXPECT_EQ(doc.at(name).get<double>(), std::stod(line_value(text.output, name))) << name;
+  }
+  EXPECT_EQ(doc.at("stats").at("evaluations"), 4);
+  EXPECT_EQ(doc.at("stats").at("simulated_runs"), 8);
+  EXPECT_TRUE(doc.at("stats").contains("nlopt_result"));
+}
+
 TEST(TuneCli, BadInputNamesTheProblem) {
   const std::string scenario = scenario_file();
   const auto expect_error = [](const CommandRun& r, const std::string& needle) {
@@ -120,8 +161,8 @@ TEST(TuneCli, BadInputNamesTheProblem) {
                "coba tune: " + scenario + ": at /acquaintance/mu1: the start point 300 lies outside the bounds [400, 900]\n");
   expect_error(run("--config " + scenario + " --tau-bounds 0.1,1"), "tau bounds [0.1, 1]: must lie within (0, 1)");
   expect_error(run("--config " + scenario + " --algorithm simplex"), "--algorithm: expected bobyqa, cobyla or neldermead");
-  expect_error(run("--config " + scenario + " --runs 0"), "--runs: Value 0 not in range 1 to");
-  expect_error(run("--config " + scenario + " --evaluations 0"), "--evaluations: Value 0 not in range 1 to");
+  expect_error(run("--config " + scenario + " --runs 0"), "--runs: expected a number from 1 to 10000, got 0");
+  expect_error(run("--config " + scenario + " --evaluations 0"), "--evaluations: expected a number from 1 to 1000, got 0");
   expect_error(run("--config " + scenario + " --sigma1-bounds 5"), "--sigma1-bounds");
   expect_error(run("--runs 2"), "--config is required");
 }
