@@ -108,7 +108,17 @@ CLI::Validator between(double lo, double hi) {
 
 void require_finite_numbers(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {
-    if (o->get_type_name().rfind("FLOAT", 0) == 0) o->check(number_check([](double) { return true; }, "a finite number"));
+    const std::string type = o->get_type_name();
+    if (type.rfind("FLOAT", 0) == 0) o->check(number_check([](double) { return true; }, "a finite number"));
+    // strtoull reads "-1" as 2^64 - 1: a negative count or seed must not wrap silently.
+    if (type.rfind("UINT", 0) == 0) {
+      o->check(CLI::Validator(
+          [](std::string& text) {
+            return text.find('-') == std::string::npos ? std::string()
+                                                        : fmt::format("expected a whole number >= 0, got {}", text);
+          },
+          ""));
+    }
   }
   for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) require_finite_numbers(*sub);
 }

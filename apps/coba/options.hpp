@@ -17,7 +17,9 @@ namespace coba::apps {
 
 /// Gives every floating-point option of `app` and its subcommands a check
 /// that rejects NaN and infinities, so no option can reach a comparison that
-/// NaN passes silently (`--epsilon nan` once made every allocation valid).
+/// NaN passes silently (`--epsilon nan` once made every allocation valid),
+/// and every unsigned one a check that rejects a minus sign (CLI11 read
+/// `--node-limit -1` as 2^64 - 1).
 void require_finite_numbers(CLI::App& app);
 
 /// Before CLI11 parses: an unknown command or option is named, with the

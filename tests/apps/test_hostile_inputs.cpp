@@ -92,6 +92,9 @@ const std::vector<Row>& rows() {
       {"temporal_time_limit_nan", "temporal solve --time-limit nan " + kGqr, 2, {"--time-limit: expected a number >= 0, got nan"}},
       {"temporal_second_search_inf", "temporal solve --second-search inf " + kGqr, 2, {"--second-search: expected a number >= 0, got inf"}},
       {"temporal_gen_label_size_nan", "temporal gen -l nan", 2, {"--label-size: expected a number from 1 to 13, got nan"}},
+      {"solve_node_limit_negative", "solve --node-limit -1 " + example("fig3/instance.json"), 2,
+       {"--node-limit: expected a whole number >= 0, got -1"}},
+      {"gen_seed_negative", "gen --seed -1", 2, {"--seed: expected a whole number >= 0, got -1"}},
       {"gen_count_zero", "gen --count 0", 2, {"--count: expected a number >= 1, got 0"}},
       {"sim_runs_zero", "sim --runs 0", 2, {"--runs: expected a number from 1 to 1000000, got 0"}},
       // --- usage: unknown commands and options named, with a suggestion ---
