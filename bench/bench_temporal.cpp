@@ -3,7 +3,13 @@
 // in bench/temporal.sh.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "coba/temporal/generate.hpp"
+#include "coba/temporal/io.hpp"
 #include "coba/temporal/local_search.hpp"
 #include "coba/temporal/path_consistency.hpp"
 #include "coba/temporal/random.hpp"
@@ -55,5 +61,35 @@ void BM_LocalSearchMoves(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LocalSearchMoves)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
+
+// Reading five A(1000, 9.5, 6.5) networks in GQR format from a file: the
+// command's path (io's guards, the whole file in memory, then the reader)
+// against the reader straight on an ifstream (the path before io/), so that
+// what the guards cost is measured, not assumed.
+class GqrFile : public benchmark::Fixture {
+ public:
+  void SetUp(const benchmark::State&) override {
+    path_ = (std::filesystem::temp_directory_path() / "coba-bench-a1000x5.gqr").string();
+    std::ofstream out(path_);
+    for (int k = 0; k < 5; ++k) write_gqr(out, random_network({1000, 9.5, 6.5, static_cast<std::uint64_t>(k + 1)}, "bench"));
+  }
+  void TearDown(const benchmark::State&) override { std::remove(path_.c_str()); }
+
+ protected:
+  std::string path_;
+};
+
+BENCHMARK_DEFINE_F(GqrFile, ReadThroughIoGuards)(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(read_network_file_lists(path_).networks.size());
+}
+BENCHMARK_REGISTER_F(GqrFile, ReadThroughIoGuards)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_DEFINE_F(GqrFile, ReadStraightFromIfstream)(benchmark::State& state) {
+  for (auto _ : state) {
+    std::ifstream in(path_, std::ios::binary);
+    benchmark::DoNotOptimize(read_gqr_lists(in, path_).networks.size());
+  }
+}
+BENCHMARK_REGISTER_F(GqrFile, ReadStraightFromIfstream)->Unit(benchmark::kMillisecond);
 
 }  // namespace

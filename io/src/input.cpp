@@ -1,6 +1,7 @@
 #include "coba/io/input.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -18,8 +19,15 @@ constexpr std::uint64_t kDefaultMaxInputBytes = 512ULL << 20U;
 constexpr std::size_t kChunk = 1U << 16U;
 
 /// Bytes that no coba input may hold: control characters other than white
-/// space (JSON allows none outside strings, where they must be escaped).
-bool forbidden_byte(unsigned char c) { return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f; }
+/// space (JSON allows none outside strings, where they must be escaped). A
+/// table, since every byte of every input is looked up.
+constexpr std::array<bool, 256> kForbidden = [] {
+  std::array<bool, 256> t{};
+  for (int c = 0; c < 0x20; ++c) t[static_cast<std::size_t>(c)] = true;
+  for (const char c : {'\t', '\n', '\r', '\f', '\v'}) t[static_cast<unsigned char>(c)] = false;
+  t[0x7f] = true;
+  return t;
+}();
 
 bool json_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
@@ -103,6 +111,15 @@ class InputFile::Buffer : public std::streambuf {
   [[nodiscard]] const InputError& error() const { return error_; }
   [[nodiscard]] std::uint64_t size_hint() const { return size_hint_; }
 
+  /// Appends the rest of the input to `out`, chunk by chunk (not byte by
+  /// byte through the stream).
+  void drain(std::string& out) {
+    while (underflow() != traits_type::eof()) {
+      out.append(gptr(), egptr());
+      setg(egptr(), egptr(), egptr());
+    }
+  }
+
  protected:
   int_type underflow() override {
     if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
@@ -131,23 +148,30 @@ class InputFile::Buffer : public std::streambuf {
  private:
   /// The length of the chunk's prefix that passed; trips at the first byte that did not.
   std::size_t check(std::size_t got) {
-    for (std::size_t k = 0; k < got; ++k) {
-      const auto c = static_cast<unsigned char>(data_[k]);
-      if (c == '\n') ++line_;
-      if (forbidden_byte(c)) {
-        trip(fmt::format("{} cannot appear in {} (binary data?)", byte_text(c),
-                         expect_ == Expect::Json ? "a JSON document" : "this text format"));
-        return k;
-      }
-      if (expect_ == Expect::Json && !started_ && !json_space(c)) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data_.data());
+    std::size_t k = 0;
+    if (expect_ == Expect::Json && !started_) {
+      while (k < got && json_space(bytes[k])) ++k;
+      if (k < got) {
         started_ = true;
-        if (!json_start(c)) {
-          trip(fmt::format("{} cannot start a JSON document (expected '{{', '[' or another JSON value)", byte_text(c)));
+        if (!kForbidden[bytes[k]] && !json_start(bytes[k])) {
+          count_lines(k);
+          trip(fmt::format("{} cannot start a JSON document (expected '{{', '[' or another JSON value)", byte_text(bytes[k])));
           return k;
         }
       }
     }
-    return got;
+    while (k < got && !kForbidden[bytes[k]]) ++k;
+    count_lines(k);
+    if (k < got) {
+      trip(fmt::format("{} cannot appear in {} (binary data?)", byte_text(bytes[k]),
+                       expect_ == Expect::Json ? "a JSON document" : "this text format"));
+    }
+    return k;
+  }
+  /// Lines ends seen in the chunk's first `n` bytes.
+  void count_lines(std::size_t n) {
+    line_ += static_cast<int>(std::count(data_.data(), data_.data() + n, '\n'));
   }
   void trip(std::string message) {
     error_.line = line_;
@@ -180,13 +204,14 @@ bool InputFile::ok() const { return buffer_->error().empty(); }
 const InputError& InputFile::error() const { return buffer_->error(); }
 std::istream& InputFile::stream() { return stream_; }
 std::uint64_t InputFile::size_hint() const { return buffer_->size_hint(); }
+void InputFile::read_rest(std::string& out) { buffer_->drain(out); }
 
 InputText read_input(const std::string& path, Expect expect, std::uint64_t max_bytes) {
   InputText result;
   InputFile in(path, expect, max_bytes);
   if (in.ok()) {
     result.text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(in.size_hint(), max_bytes)));
-    result.text.assign(std::istreambuf_iterator<char>(in.stream()), std::istreambuf_iterator<char>());
+    in.read_rest(result.text);
   }
   if (!in.ok()) {
     result.text.clear();

@@ -52,6 +52,9 @@ class InputFile {
   /// The open or guard error (empty while ok()).
   [[nodiscard]] const InputError& error() const;
   std::istream& stream();
+  /// Appends what is left of the input to `out`, in whole chunks (faster
+  /// than reading stream() byte by byte).
+  void read_rest(std::string& out);
   /// The input's size when it is a regular file (0 otherwise).
   [[nodiscard]] std::uint64_t size_hint() const;
 
