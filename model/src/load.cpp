@@ -20,7 +20,9 @@ LoadResult complete(InstanceRead read) {
   if (read.bids_from_model) result.instance.bids = model_bids(result.instance, read.cost_model);
   if (read.reserves_from_model) result.instance.auction.reserves = model_reserves(result.instance);
   if (read.bids_from_model || read.reserves_from_model) {
-    // The cost model's output obeys the same invariants; a failure here is a bug.
+    // The cost model's output obeys the same invariants. A failure here is a
+    // bug, or numbers the file allows but the model cannot price: costs that
+    // overflow (positions far apart) or sum past the largest double.
     for (Problem& p : validate(result.instance)) {
       p.message = "(made by the cost model) " + p.message;
       result.problems.push_back(std::move(p));

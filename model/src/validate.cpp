@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -26,6 +27,7 @@ class Validator {
     decompositions();
     bids();
     auction();
+    cost_sum();
     return std::move(problems_);
   }
 
@@ -398,6 +400,28 @@ class Validator {
       non_negative(r.cost, at(p, "cost"), "a reserve cost");
       positive(r.duration, at(p, "duration"), "a reserve duration");
       non_negative(r.earliest_start, at(p, "earliest_start"), "a reserve's earliest start");
+    }
+  }
+
+  /// Every total an allocation can report must be a number: the bid costs
+  /// and reserve costs, summed in file order (bids, then reserves), stay
+  /// finite. Reported at the first cost where the running sum overflows.
+  void cost_sum() {
+    double sum = 0.0;
+    auto add = [&](double cost, const std::string& path) {
+      if (!std::isfinite(cost)) return true;  // reported on its own
+      sum += cost;
+      if (std::isfinite(sum)) return true;
+      report(path, fmt::format("the bid and reserve costs summed up to here exceed the largest number ({:g}): every "
+                               "total cost must be finite",
+                               std::numeric_limits<double>::max()));
+      return false;
+    };
+    for (std::size_t k = 0; k < inst_.bids.size(); ++k) {
+      if (!add(inst_.bids[k].cost, at(at("/bids", k), "cost"))) return;
+    }
+    for (std::size_t k = 0; k < inst_.auction.reserves.size(); ++k) {
+      if (!add(inst_.auction.reserves[k].cost, at(at("/auction/reserve", k), "cost"))) return;
     }
   }
 

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <sys/wait.h>
 #include "common/run_command.hpp"
 
@@ -26,6 +28,33 @@ std::string write(const std::string& name, const std::string& text) {
   const auto path = scratch() / name;
   std::ofstream(path) << text;
   return path.string();
+}
+
+// Each cost finite, all of them ×1e306: their sum is not. model::validate()
+// rejects the instance at the first cost where the running sum overflows
+// (fig3: 25 + 30 + 50 + 40 + 50 > 179.77 at /bids/4), and every command that
+// loads it says so instead of answering with an infinite total.
+TEST(Cli, CostsSummingPastTheLargestDoubleAreRejectedByEveryCommand) {
+  const std::string source = std::string(COBA_SOURCE_DIR) + "/data/examples/fig3/";
+  std::ifstream in(source + "instance.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string huge =
+      write("huge-costs.json", std::regex_replace(ss.str(), std::regex(R"("cost": ([0-9.]+))"), "\"cost\": $1e306"));
+  const std::string cert = (scratch() / "huge-costs-fig3.cert").string();
+  ASSERT_EQ(run("solve " + source + "instance.json --proof " + cert).code, 0);
+  const std::string where = "/bids/4/cost: the bid and reserve costs summed up to here exceed the largest number";
+  const CommandRun check = run("check " + huge);
+  EXPECT_EQ(check.code, 1) << check.output;
+  EXPECT_NE(check.output.find(where), std::string::npos) << check.output;
+  for (const std::string& args : {"solve " + huge, "allocate " + huge, "allocate --method exact " + huge,
+                                  "verify " + huge + " " + source + "valid.json",
+                                  "proof check " + cert + " --instance " + huge}) {
+    const CommandRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(where), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("inf"), std::string::npos) << args << "\n" << r.output;
+  }
 }
 
 TEST(Cli, HelpAndVersion) {

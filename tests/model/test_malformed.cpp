@@ -167,6 +167,9 @@ const std::vector<Row>& instance_rows() {
     {"bid_duplicate.json", kMeaning, {"/bids/1: duplicate bid: /bids/0 is already robot \"r1\" on \"A\""}},
     {"bid_duration_negative.json", kMeaning, {"/bids/0/duration: a bid's duration must be > 0, found -5"}},
     {"bid_cost_negative.json", kMeaning, {"/bids/0/cost: a bid's cost must be >= 0, found -1"}},
+    // Each cost finite, the sum not: reported where the running sum overflows.
+    {"cost_sum_overflow_bids.json", kMeaning, {"/bids/1/cost: the bid and reserve costs summed up to here exceed the largest number (1.79769e+308): every total cost must be finite"}},
+    {"cost_sum_overflow_reserve.json", kMeaning, {"/auction/reserve/0/cost: the bid and reserve costs summed up to here exceed the largest number (1.79769e+308): every total cost must be finite"}},
     // --- meaning: the auction ---
     {"auctioneer_unknown.json", kMeaning, {"/auction/auctioneer: unknown robot id \"boss\""}},
     {"reserve_inner_node.json", kMeaning, {"/auction/reserve/0/node: \"T\" is not a leaf: the auctioneer keeps only leaves at reserve"}},

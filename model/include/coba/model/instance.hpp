@@ -174,7 +174,9 @@ struct CostModelOptions {
 
 /// One auction round. Invariants: acquaintance is robots.size() square, entries
 /// in [0, 1], diagonal 1 (row i is robot i's acquaintance row, not symmetric);
-/// subnetwork ids unique; everything above.
+/// subnetwork ids unique; everything above. The bid costs and the reserve
+/// costs, summed (bids then reserves), are finite, so every total cost is a
+/// number.
 struct Instance {
   std::string name;
   std::vector<RobotType> types;
