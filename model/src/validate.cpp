@@ -19,6 +19,7 @@ class Validator {
   explicit Validator(const Instance& instance) : inst_(instance) {}
 
   std::vector<Problem> run() {
+    name();
     types();
     subnetworks();
     robots();
@@ -46,12 +47,55 @@ class Validator {
     else if (v < 0.0) report(path, fmt::format("{} must be >= 0, found {}", what, v));
   }
 
+  /// Ids are single tokens of the line formats (certificates, proofs): no
+  /// byte below 0x21 (whitespace, control characters) and no 0x7f; UTF-8
+  /// (bytes above 0x7f) is fine. Reports what is wrong; false if the id is
+  /// empty (nothing to register: references to it are unknown).
+  bool token(const std::string& id, const std::string& path, const char* what) {
+    if (id.empty()) {
+      report(path, fmt::format("{} must not be empty", what));
+      return false;
+    }
+    for (std::size_t i = 0; i < id.size(); ++i) {
+      const auto c = static_cast<unsigned char>(id[i]);
+      if (c < 0x21 || c == 0x7f) {
+        report(path, fmt::format("{} must not contain whitespace or control characters, found byte 0x{:02x} at {} in "
+                                 "\"{}\"", what, c, i, escaped(id)));
+        break;
+      }
+    }
+    return true;
+  }
+  /// Control characters as \xNN, so that a message stays one line.
+  static std::string escaped(const std::string& s) {
+    std::string out;
+    for (const char ch : s) {
+      const auto c = static_cast<unsigned char>(ch);
+      if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+      else out += ch;
+    }
+    return out;
+  }
+
+  /// The name is free text (spaces allowed) but one line.
+  void name() {
+    for (std::size_t i = 0; i < inst_.name.size(); ++i) {
+      const auto c = static_cast<unsigned char>(inst_.name[i]);
+      if (c < 0x20 || c == 0x7f) {
+        report("/name", fmt::format("the instance name must not contain control characters, found byte 0x{:02x} at {}",
+                                    c, i));
+        return;
+      }
+    }
+  }
+
   void types() {
     for (std::size_t k = 0; k < inst_.types.size(); ++k) {
       const RobotType& t = inst_.types[k];
       const std::string p = at("/types", k);
-      if (t.id.empty()) report(at(p, "id"), "a robot type id must not be empty");
-      else if (!type_.emplace(t.id, static_cast<int>(k)).second) report(at(p, "id"), fmt::format("duplicate robot type id \"{}\"", t.id));
+      if (token(t.id, at(p, "id"), "a robot type id") && !type_.emplace(t.id, static_cast<int>(k)).second) {
+        report(at(p, "id"), fmt::format("duplicate robot type id \"{}\"", t.id));
+      }
       positive(t.speed, at(p, "speed"), "speed");
       positive(t.work_factor, at(p, "work_factor"), "work_factor");
     }
@@ -60,8 +104,7 @@ class Validator {
   void subnetworks() {
     for (std::size_t k = 0; k < inst_.subnetworks.size(); ++k) {
       const std::string& s = inst_.subnetworks[k];
-      if (s.empty()) report(at("/subnetworks", k), "a sub-network id must not be empty");
-      else if (!subnetwork_.emplace(s, static_cast<int>(k)).second) {
+      if (token(s, at("/subnetworks", k), "a sub-network id") && !subnetwork_.emplace(s, static_cast<int>(k)).second) {
         report(at("/subnetworks", k), fmt::format("duplicate sub-network id \"{}\"", s));
       }
     }
@@ -72,9 +115,13 @@ class Validator {
     for (std::size_t k = 0; k < inst_.robots.size(); ++k) {
       const Robot& r = inst_.robots[k];
       const std::string p = at("/robots", k);
-      if (r.id.empty()) report(at(p, "id"), "a robot id must not be empty");
-      else if (r.id == "reserve") report(at(p, "id"), "\"reserve\" is not a robot id (allocations use it for the auctioneer's reserve)");
-      else if (!robot_.emplace(r.id, static_cast<int>(k)).second) report(at(p, "id"), fmt::format("duplicate robot id \"{}\"", r.id));
+      if (!token(r.id, at(p, "id"), "a robot id")) {
+        // reported
+      } else if (r.id == "reserve") {
+        report(at(p, "id"), "\"reserve\" is not a robot id (allocations use it for the auctioneer's reserve)");
+      } else if (!robot_.emplace(r.id, static_cast<int>(k)).second) {
+        report(at(p, "id"), fmt::format("duplicate robot id \"{}\"", r.id));
+      }
       if (type_.count(r.type) == 0) report(at(p, "type"), fmt::format("unknown robot type \"{}\"", r.type));
       finite(r.position.x, at(at(p, "position"), std::size_t{0}));
       finite(r.position.y, at(at(p, "position"), std::size_t{1}));
@@ -124,15 +171,17 @@ class Validator {
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       const TaskNode& n = nodes[k];
       const std::string p = at("/tree/nodes", k);
-      if (n.id.empty()) report(at(p, "id"), "a node id must not be empty");
-      else if (!node_.emplace(n.id, static_cast<int>(k)).second) report(at(p, "id"), fmt::format("duplicate node id \"{}\"", n.id));
+      if (token(n.id, at(p, "id"), "a node id") && !node_.emplace(n.id, static_cast<int>(k)).second) {
+        report(at(p, "id"), fmt::format("duplicate node id \"{}\"", n.id));
+      }
     }
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       for (std::size_t m = 0; m < nodes[k].milestones.size(); ++m) {
         const Milestone& ms = nodes[k].milestones[m];
         const std::string p = at(at(at("/tree/nodes", k), "milestones"), m);
-        if (ms.id.empty()) report(at(p, "id"), "a milestone id must not be empty");
-        else if (node_.count(ms.id) != 0) report(at(p, "id"), fmt::format("milestone id \"{}\" is also a node id", ms.id));
+        if (!token(ms.id, at(p, "id"), "a milestone id")) {
+          // reported
+        } else if (node_.count(ms.id) != 0) report(at(p, "id"), fmt::format("milestone id \"{}\" is also a node id", ms.id));
         else if (!milestone_.emplace(ms.id, static_cast<int>(k)).second) {
           report(at(p, "id"), fmt::format("duplicate milestone id \"{}\"", ms.id));
         }

@@ -52,7 +52,23 @@ wrong_shapes = {
     "allocation-both-winners.json": ({"awards": [{"node": "a", "robot": "r", "reserve": True, "start": 0}]},
                                      allocation_schema),
     "allocation-no-start.json": ({"awards": [{"node": "a", "robot": "r"}]}, allocation_schema),
+    # Ids are one token of the line formats: no whitespace, no control characters.
+    "instance-node-id-space.json": ({"types": [{"id": "t"}], "robots": [{"id": "a", "type": "t"}],
+                                     "tree": {"root": "x y", "nodes": [{"id": "x y", "kind": "LEAF", "location": [0, 0], "capable": ["t"],
+                                                                        "duration": 1}]},
+                                     "auction": {"auctioneer": "a"}}, instance_schema),
+    "instance-robot-id-newline.json": ({"types": [{"id": "t"}], "robots": [{"id": "a\nb", "type": "t"}],
+                                        "tree": {"root": "x", "nodes": []}, "auction": {"auctioneer": "a\nb"}},
+                                       instance_schema),
+    "allocation-node-id-tab.json": ({"awards": [{"node": "a\tb", "robot": "r", "start": 0}]}, allocation_schema),
 }
+# ... and anything else is fine: UTF-8, punctuation.
+unusual = {"types": [{"id": "t"}], "robots": [{"id": "Ω-1", "type": "t"}],
+           "tree": {"root": "タスク#1", "nodes": [{"id": "タスク#1", "kind": "LEAF", "location": [0, 0], "capable": ["t"], "duration": 1}]},
+           "auction": {"auctioneer": "Ω-1"}}
+with open(os.path.join(scratch, "instance-unusual-ids.json"), "w") as f:
+    json.dump(unusual, f)
+check(os.path.join(scratch, "instance-unusual-ids.json"), instance_schema)
 for name, (doc, schema) in wrong_shapes.items():
     path = os.path.join(scratch, name)
     with open(path, "w") as f:

@@ -132,6 +132,13 @@ const std::vector<Row>& instance_rows() {
     {"point_milestone_of_other_node.json", kMeaning, {"/tree/nodes/0/point_constraints/0/milestone: milestone \"handover\" belongs to node \"B\", not to \"T\""}},
     {"milestone_id_is_node_id.json", kMeaning, {"/tree/nodes/0/milestones/0/id: milestone id \"B\" is also a node id"}},
     {"milestones_on_leaf.json", kMeaning, {"/tree/nodes/1/milestones: milestones belong to AND nodes: a leaf has no children to constrain"}},
+    // --- meaning: ids are one token of the line formats (certificates) ---
+    {"node_id_space.json", kMeaning, {"/tree/nodes/1/id: a node id must not contain whitespace or control characters, found byte 0x20 at 4 in \"left A\""}},
+    {"node_id_newline.json", kMeaning, {"/tree/nodes/2/id: a node id must not contain whitespace or control characters, found byte 0x0a at 1 in \"B\\x0ax\""}},
+    {"robot_id_tab.json", kMeaning, {"/robots/1/id: a robot id must not contain whitespace or control characters, found byte 0x09 at 1 in \"r\\x091\""}},
+    {"type_id_space.json", kMeaning, {"/types/0/id: a robot type id must not contain whitespace or control characters, found byte 0x20 at 6 in \"GROUND TYPE\""}},
+    {"subnetwork_id_del.json", kMeaning, {"/subnetworks/1: a sub-network id must not contain whitespace or control characters, found byte 0x7f at 1 in \"N\\x7f2\""}},
+    {"name_newline.json", kMeaning, {"/name: the instance name must not contain control characters, found byte 0x0a at 3"}},
     // --- meaning: robots, types, the acquaintance matrix ---
     {"duplicate_robot_id.json", kMeaning, {"/robots/2/id: duplicate robot id \"r1\""}},
     {"duplicate_type_id.json", kMeaning, {"/types/1/id: duplicate robot type id \"GROUND\""}},

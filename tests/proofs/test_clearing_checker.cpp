@@ -278,6 +278,37 @@ TEST(ClearingChecker, BundledExamplesPass) {
   }
 }
 
+// Ids are one token each (docs/instance-format.md, "Ids"): anything without
+// whitespace or control characters, UTF-8 and punctuation included, goes
+// through the certificate as it is and checks.
+TEST(ClearingChecker, UnusualButLegalIdsCheck) {
+  std::ifstream in(std::string(COBA_SOURCE_DIR) + "/data/examples/fig3/instance.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::vector<std::pair<std::string, std::string>> renames = {
+      {"\"T\"", "\"Τ/α\""},           {"\"t11\"", "\"t11·🚀\""},      {"\"r1\"", "\"r#1\""},
+      {"\"a0\"", "\"a0@base\""},      {"\"report\"", "\"report:€\""}, {"\"N1\"", "\"N1(ñ)\""},
+      {"\"GROUND\"", "\"GROUND|x\""}, {"\"e1\"", "\"e1\\\"q\""},     {"\"r5\"", "\"r5~%\""},
+      {"\"t31\"", "\"%t31\""}};
+  for (const auto& [from, to] : renames) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()), ++n) {
+      text.replace(at, from.size(), to);
+    }
+    ASSERT_GT(n, 0U) << from;
+  }
+  const model::LoadResult loaded = model::load_instance_text(text, "unusual-ids.json");
+  ASSERT_TRUE(loaded.ok()) << (loaded.problems.empty() ? loaded.error.describe() : loaded.problems.front().describe());
+  const Certified c = certify(loaded.instance);
+  ASSERT_EQ(c.result.status, solver::ClearingStatus::Optimal);
+  for (const char* id : {"Τ/α", "r#1", "%t31", "report:€"}) EXPECT_NE(c.text.find(id), std::string::npos) << id << "\n" << c.text;
+  const ClearingCheckReport r = check(c.text, loaded.instance);
+  EXPECT_TRUE(r.readable) << r.error;
+  EXPECT_TRUE(r.valid) << r.failure << "\n" << c.text;
+  EXPECT_DOUBLE_EQ(r.cost, 240.0);
+}
+
 TEST(ClearingChecker, AReserveTheAuctioneerCannotExecuteIsNoOption) {
   // With GROUND allowed on t11, the cheap reserve there is optimal...
   model::Instance can = example("fig3");

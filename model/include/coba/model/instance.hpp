@@ -32,17 +32,18 @@ struct Window {
   [[nodiscard]] bool empty() const { return !release && !deadline; }
 };
 
-/// A capability class. Invariants: id unique and non-empty; speed > 0 (the
-/// default speed of its robots); work_factor > 0 (execution time of a leaf is
-/// its nominal duration times this factor, in the cost model).
+/// A capability class. Invariants: id unique and an id token (Instance);
+/// speed > 0 (the default speed of its robots); work_factor > 0 (execution
+/// time of a leaf is its nominal duration times this factor, in the cost
+/// model).
 struct RobotType {
   std::string id;
   double speed = 1.0;
   double work_factor = 1.0;
 };
 
-/// Invariants: id unique, non-empty, not "reserve"; type names a RobotType;
-/// speed > 0; subnetwork names one of Instance::subnetworks.
+/// Invariants: id unique, an id token (Instance), not "reserve"; type names a
+/// RobotType; speed > 0; subnetwork names one of Instance::subnetworks.
 struct Robot {
   std::string id;
   std::string type;
@@ -55,7 +56,8 @@ enum class NodeKind { And, Or, Leaf };
 [[nodiscard]] const char* to_string(NodeKind kind);
 
 /// A named time point of an AND node: it lies within the node's interval.
-/// Invariant: id unique among all node and milestone ids; `at` finite if set.
+/// Invariant: id unique among all node and milestone ids, an id token
+/// (Instance); `at` finite if set.
 struct Milestone {
   std::string id;
   std::optional<double> at;  ///< fixed time, when the milestone is not free
@@ -83,10 +85,10 @@ struct PointConstraint {
   temporal::Relation relation;
 };
 
-/// A task node. Invariants: id unique and non-empty; a Leaf has no children,
-/// capable_types non-empty (each names a RobotType), duration > 0 and finite;
-/// an And/Or node has at least one child; only And nodes carry milestones
-/// and constraints; every constraint relates children of this node.
+/// A task node. Invariants: id unique and an id token (Instance); a Leaf has
+/// no children, capable_types non-empty (each names a RobotType), duration > 0
+/// and finite; an And/Or node has at least one child; only And nodes carry
+/// milestones and constraints; every constraint relates children of this node.
 struct TaskNode {
   std::string id;
   NodeKind kind = NodeKind::Leaf;
@@ -174,9 +176,12 @@ struct CostModelOptions {
 
 /// One auction round. Invariants: acquaintance is robots.size() square, entries
 /// in [0, 1], diagonal 1 (row i is robot i's acquaintance row, not symmetric);
-/// subnetwork ids unique; everything above. The bid costs and the reserve
-/// costs, summed (bids then reserves), are finite, so every total cost is a
-/// number.
+/// subnetwork ids unique; everything above. Every id (type, sub-network,
+/// robot, node, milestone) is an id token: non-empty, no byte below 0x21 and
+/// no 0x7f (no whitespace or control characters; UTF-8 is fine), one token
+/// of the line formats; `name` has no control characters. The bid costs and
+/// the reserve costs, summed (bids then reserves), are finite, so every total
+/// cost is a number.
 struct Instance {
   std::string name;
   std::vector<RobotType> types;
