@@ -134,6 +134,13 @@ const std::vector<Row>& instance_rows() {
     {"point_milestone_of_other_node.json", kMeaning, {"/tree/nodes/0/point_constraints/0/milestone: milestone \"handover\" belongs to node \"B\", not to \"T\""}},
     {"milestone_id_is_node_id.json", kMeaning, {"/tree/nodes/0/milestones/0/id: milestone id \"B\" is also a node id"}},
     {"milestones_on_leaf.json", kMeaning, {"/tree/nodes/1/milestones: milestones belong to AND nodes: a leaf has no children to constrain"}},
+    // --- meaning: ids are one token of the line formats (certificates) ---
+    {"node_id_space.json", kMeaning, {"/tree/nodes/1/id: a node id must not contain whitespace or control characters, found byte 0x20 at 4 in \"left A\""}},
+    {"node_id_newline.json", kMeaning, {"/tree/nodes/2/id: a node id must not contain whitespace or control characters, found byte 0x0a at 1 in \"B\\x0ax\""}},
+    {"robot_id_tab.json", kMeaning, {"/robots/1/id: a robot id must not contain whitespace or control characters, found byte 0x09 at 1 in \"r\\x091\""}},
+    {"type_id_space.json", kMeaning, {"/types/0/id: a robot type id must not contain whitespace or control characters, found byte 0x20 at 6 in \"GROUND TYPE\""}},
+    {"subnetwork_id_del.json", kMeaning, {"/subnetworks/1: a sub-network id must not contain whitespace or control characters, found byte 0x7f at 1 in \"N\\x7f2\""}},
+    {"name_newline.json", kMeaning, {"/name: the instance name must not contain control characters, found byte 0x0a at 3"}},
     // --- meaning: robots, types, the acquaintance matrix ---
     {"duplicate_robot_id.json", kMeaning, {"/robots/2/id: duplicate robot id \"r1\""}},
     {"duplicate_type_id.json", kMeaning, {"/types/1/id: duplicate robot type id \"GROUND\""}},
@@ -169,6 +176,9 @@ const std::vector<Row>& instance_rows() {
     {"bid_duplicate.json", kMeaning, {"/bids/1: duplicate bid: /bids/0 is already robot \"r1\" on \"A\""}},
     {"bid_duration_negative.json", kMeaning, {"/bids/0/duration: a bid's duration must be > 0, found -5"}},
     {"bid_cost_negative.json", kMeaning, {"/bids/0/cost: a bid's cost must be >= 0, found -1"}},
+    // Each cost finite, the sum not: reported where the running sum overflows.
+    {"cost_sum_overflow_bids.json", kMeaning, {"/bids/1/cost: the bid and reserve costs summed up to here exceed the largest number (1.79769e+308): every total cost must be finite"}},
+    {"cost_sum_overflow_reserve.json", kMeaning, {"/auction/reserve/0/cost: the bid and reserve costs summed up to here exceed the largest number (1.79769e+308): every total cost must be finite"}},
     // --- meaning: the auction ---
     {"auctioneer_unknown.json", kMeaning, {"/auction/auctioneer: unknown robot id \"boss\""}},
     {"reserve_inner_node.json", kMeaning, {"/auction/reserve/0/node: \"T\" is not a leaf: the auctioneer keeps only leaves at reserve"}},
