@@ -109,7 +109,7 @@ std::vector<MethodSummary> summarise(const std::vector<StudyRow>& rows, const st
         s.candidate_absent += r.run.reason == "candidate-absent";
         s.robot_conflict += r.run.reason == "robot-conflict";
         s.temporal += r.run.reason == "temporal";
-        s.limit += r.run.reason == "limit";
+        s.limit += r.run.reason == "limit" || r.run.reason == "unclassified";  // both: a limit stopped the search
       }
       s.rescued += r.rescued;
       s.invalid += !r.verified;
