@@ -81,7 +81,8 @@ for t in "${targets[@]}"; do
     -dict="$root/fuzz/dict/$t.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 >"$log" 2>&1
   status=$?
   set -e
-  grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb):' "$log" | tr '\n' ' ' | sed 's/stat:://g'
+  # No stats (a run that failed to start) must not end the script here: it is reported below.
+  { grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb):' "$log" || true; } | tr '\n' ' ' | sed 's/stat:://g'
   echo
   found=$(find "$artifacts" -type f | head -n 1)
   if [ "$status" -ne 0 ] || [ -n "$found" ]; then
