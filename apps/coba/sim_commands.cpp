@@ -33,7 +33,8 @@ struct SimCommandOptions {
 /// A statistic as JSON: counters as integers, the rest (means) as doubles,
 /// which nlohmann writes with every digit needed to read them back.
 nlohmann::json stat_json(double value) {
-  if (value == static_cast<double>(static_cast<std::int64_t>(value)) && std::abs(value) < 0x1.0p53) return static_cast<std::int64_t>(value);
+  // The range first: casting a double outside int64's range (or NaN) is undefined.
+  if (std::abs(value) < 0x1.0p53 && value == std::trunc(value)) return static_cast<std::int64_t>(value);
   return value;
 }
 
