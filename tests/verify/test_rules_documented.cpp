@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -23,12 +22,31 @@ std::string slurp(const std::string& path) {
   return text.str();
 }
 
+/// The quoted names that follow each `` `x` `` or `"x"` delimiter pair in `text`:
+/// every run of a-z and '-' between two `quote` characters. (No <regex>: GCC 12
+/// warns inside it under the sanitizers, and warnings are errors.)
+std::set<std::string> quoted_names(const std::string& text, char quote) {
+  std::set<std::string> out;
+  for (std::size_t open = text.find(quote); open != std::string::npos; open = text.find(quote, open + 1)) {
+    const std::size_t close = text.find(quote, open + 1);
+    if (close == std::string::npos) break;
+    const std::string name = text.substr(open + 1, close - open - 1);
+    if (!name.empty() && name.find_first_not_of("abcdefghijklmnopqrstuvwxyz-") == std::string::npos) {
+      out.insert(name);
+      open = close;
+    }
+  }
+  return out;
+}
+
 /// The names of `inline constexpr std::string_view kX = "name";` in check.hpp.
 std::set<std::string> rules_in_the_code() {
-  const std::string header = slurp(std::string(COBA_SOURCE_DIR) + "/verify/include/coba/verify/check.hpp");
-  const std::regex rule(R"re(inline constexpr std::string_view k\w+ = "([a-z-]+)";)re");
+  std::istringstream header(slurp(std::string(COBA_SOURCE_DIR) + "/verify/include/coba/verify/check.hpp"));
   std::set<std::string> out;
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), rule); it != std::sregex_iterator(); ++it) out.insert((*it)[1]);
+  for (std::string line; std::getline(header, line);) {
+    if (line.find("inline constexpr std::string_view k") == std::string::npos) continue;
+    for (const std::string& name : quoted_names(line.substr(line.find('=')), '"')) out.insert(name);
+  }
   return out;
 }
 
@@ -45,8 +63,7 @@ std::set<std::string> rules_in_the_docs() {
     if (!table) continue;
     if (line.rfind("|", 0) != 0) break;  // the table's end
     const std::string first = line.substr(1, line.find('|', 1) - 1);
-    const std::regex name("`([a-z-]+)`");
-    for (auto it = std::sregex_iterator(first.begin(), first.end(), name); it != std::sregex_iterator(); ++it) out.insert((*it)[1]);
+    for (const std::string& name : quoted_names(first, '`')) out.insert(name);
   }
   return out;
 }
