@@ -6,6 +6,12 @@ function(coba_warnings target)
   # at -O2 (GCC bug 105329); nothing in coba calls memcpy on overlapping memory.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
+    # With the sanitizers, GCC 12 also reports -Wmaybe-uninitialized inside
+    # libstdc++'s <regex> and std::function (false positives: the members are
+    # set by their constructors); only the sanitized build is affected.
+    if(COBA_SANITIZE)
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
   if(COBA_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
