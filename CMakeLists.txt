@@ -48,7 +48,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/heuristic/CMakeLists.txt)
   add_subdirectory(heuristic)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/study/CMakeLists.txt)
-  add_subdirectory(study)  # layer 4: runs external allocators
+  add_subdirectory(study)  # uses solver, heuristic, verify
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)  # uses everything above

@@ -1,5 +1,11 @@
-# Layer 4, beside proofs: the gap study's engine; for now its process runner
-# (bounded child processes for external allocators, POSIX).
+# The gap study's engine (docs/gap-study.md): methods — built-in or a user's
+# command (docs/external-allocators.md) — run on instances, judged by verify/
+# against the exact solver, summarised, and shrunk when they misbehave.
+# Layer 4: uses solver, heuristic and verify; the CLI and other front ends
+# (apps/, a Python package, a distributed runner) use it.
+find_package(Threads REQUIRED)
 coba_module(study
-  SOURCES src/process.cpp
-  PRIVATE_DEPS fmt::fmt)
+  SOURCES
+    src/process.cpp src/method.cpp src/external.cpp src/study.cpp src/shrink.cpp src/report.cpp
+  DEPS coba::solver coba::heuristic coba::verify coba::model
+  PRIVATE_DEPS fmt::fmt Threads::Threads)

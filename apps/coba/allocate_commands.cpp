@@ -13,7 +13,7 @@
 #include "coba/options.hpp"
 #include "coba/io/input.hpp"
 #include "coba/io/number.hpp"
-#include "coba/gap_study.hpp"
+#include "coba/study/method.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
 #include "coba/verify/check.hpp"
@@ -31,11 +31,12 @@ struct AllocateCommandOptions {
 };
 
 int run_allocate(const AllocateCommandOptions& opt) {
-  MethodSpec spec;
-  if (!parse_method_spec(opt.method, spec)) {
+  const std::optional<study::MethodSpec> parsed = study::parse_builtin_method(opt.method);
+  if (!parsed) {
     std::cerr << "coba allocate: --method: expected coba, greedy, traderbots, cobos or exact, got \"" << opt.method << "\"\n";
     return kExitBadInput;
   }
+  const study::MethodSpec& spec = *parsed;
   OpenedOutputs outputs = open_outputs({opt.instance}, {opt.output});
   if (!outputs.ok()) {
     std::cerr << "coba: " << outputs.error << '\n';
@@ -52,12 +53,12 @@ int run_allocate(const AllocateCommandOptions& opt) {
     return kExitBadInput;
   }
   const model::IndexedInstance ix = model::index_instance(loaded.instance);
-  RunOptions ro;
+  study::RunOptions ro;
   ro.time_limit = opt.time_limit;
-  const MethodRun run = run_method(ix, spec, ro);
+  const study::MethodRun run = study::run_method(ix, spec, ro);
   // A heuristic must never return what the checker rejects (SPEC §4): such an
   // allocation is a bug in coba, never written out.
-  if (run.allocated) {
+  if (run.allocated()) {
     const verify::Report report = verify::check_allocation(loaded.instance, run.allocation);
     if (!report.valid()) {
       std::cerr << "coba: internal error: the " << spec.name << " allocation fails verification: "
@@ -65,7 +66,7 @@ int run_allocate(const AllocateCommandOptions& opt) {
       return kExitInternal;
     }
   }
-  if (run.allocated && outputs.files[0] != nullptr &&
+  if (run.allocated() && outputs.files[0] != nullptr &&
       !finish_output(*outputs.files[0], [&](std::ostream& o) { model::write_allocation(o, run.allocation); })) {
     return kExitBadInput;
   }
@@ -76,9 +77,9 @@ int run_allocate(const AllocateCommandOptions& opt) {
     nlohmann::json j;
     j["instance"] = io::source_name(opt.instance);
     j["method"] = spec.name;
-    j["status"] = run.allocated ? "allocated" : (exact_limit ? "limit" : "failed");
+    j["status"] = run.allocated() ? "allocated" : (exact_limit ? "limit" : "failed");
     if (!spec.heuristic) j["proven"] = run.proven;
-    if (run.allocated) {
+    if (run.allocated()) {
       j["cost"] = run.cost;
       j["uses_indirect"] = run.uses_indirect;
       std::ostringstream a;
@@ -94,7 +95,7 @@ int run_allocate(const AllocateCommandOptions& opt) {
     j["stats"] = stats;
     fmt::print(report_to, "{}\n", j.dump(2));
   } else {
-    if (run.allocated) {
+    if (run.allocated()) {
       fmt::print(report_to, "{}: allocated by {}{}, cost {}\n", io::source_name(opt.instance), spec.name,
                  spec.heuristic ? "" : (run.proven ? " (optimal)" : " (limit reached, not proven optimal)"),
                  io::human_number(run.cost));
@@ -124,7 +125,7 @@ int run_allocate(const AllocateCommandOptions& opt) {
       if (!timed) fmt::print(report_to, "seconds: {}\n", io::human_number(run.seconds));
     }
   }
-  if (run.allocated) return kExitOk;
+  if (run.allocated()) return kExitOk;
   return exact_limit ? kExitUnknown : kExitNegative;
 }
 

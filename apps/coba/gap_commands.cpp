@@ -1,182 +1,309 @@
-// coba gap: the gap study (docs/gap-study.md) — generated instances, every
-// chosen heuristic and the exact solver on each, every allocation verified.
+// coba gap: the gap study (docs/gap-study.md) — generated instances or the
+// user's files, the built-in heuristics and the user's allocators
+// (docs/external-allocators.md) against the exact solver. The engine is
+// coba::study; this file parses the options and prints.
 #include <fmt/format.h>
+#include <glob.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
-#include "coba/options.hpp"
-#include "coba/gap_study.hpp"
-#include "coba/progress.hpp"
+#include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/json_io.hpp"
-#include "coba/verify/check.hpp"
+#include "coba/model/load.hpp"
+#include "coba/options.hpp"
+#include "coba/progress.hpp"
+#include "coba/study/external.hpp"
+#include "coba/study/report.hpp"
+#include "coba/study/shrink.hpp"
+#include "coba/study/study.hpp"
 
 namespace coba::apps {
 namespace {
+
+/// The most instances worked on at once (`--jobs`).
+constexpr int kMaxJobs = 256;
 
 struct GapCommandOptions {
   model::GenerateOptions generate;
   int count = 100;
   std::string methods = "coba,greedy,traderbots,cobos";
+  std::vector<std::string> external;  ///< NAME=cmd:COMMAND
+  std::vector<std::string> instances;  ///< files, folders, globs
   std::string csv;
   std::string plot;
   double time_limit = 0.0;
+  double method_time_limit = 60.0;
+  std::string method_memory;
+  int jobs = 1;
   std::string regress_dir = "gap-failures";
+  int shrink_runs = 500;
+  double shrink_seconds = 60.0;
   bool progress = false;
+  std::vector<std::string> generator_option_names;  ///< refused with --instances (all but --seed)
 };
 
-/// A method that misbehaved on one instance: its allocation fails the checker,
-/// or it is cheaper than the proven optimum.
-struct Misbehaviour {
-  std::uint64_t seed = 0;
-  MethodSpec method;
-  model::Instance instance;
-  std::string what;
-};
-
-constexpr double kTieTolerance = 1e-6;
-
-double tolerance(double optimum) { return kTieTolerance * std::max(1.0, std::abs(optimum)); }
-
-/// "The method still misbehaves on this instance", for shrinking.
-bool still_fails(const model::Instance& inst, const MethodSpec& method, bool below_optimum, double time_limit) {
-  const model::IndexedInstance ix = model::index_instance(inst);
-  const MethodRun run = run_method(ix, method, {time_limit, false});
-  if (!run.allocated) return false;
-  if (!below_optimum) return !verify::check_allocation(inst, run.allocation).valid();
-  const MethodRun exact = run_method(ix, {"exact", std::nullopt}, {time_limit, false});
-  return exact.allocated && exact.proven && run.cost < exact.cost - tolerance(exact.cost);
+void draw_progress(std::size_t done, std::size_t total) {
+  constexpr std::size_t kWidth = 40;
+  const std::size_t filled = total == 0 ? kWidth : done * kWidth / total;
+  std::cerr << '\r' << "coba gap [" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] " << done << '/'
+            << total << std::flush;
 }
 
-/// "Candidate-absent without indirect bids, allocated with them."
-bool rescued_by_indirect(const model::IndexedInstance& ix, const MethodSpec& method, const MethodRun& run, double time_limit) {
-  if (!run.allocated || !run.uses_indirect) return false;
-  return run_method(ix, method, {time_limit, true}).reason == "candidate-absent";
+bool has_glob_characters(const std::string& text) { return text.find_first_of("*?[") != std::string::npos; }
+
+/// The files `--instances` names, in order, each once: a folder gives its
+/// *.json files (sorted, not recursing), a pattern its matches (sorted).
+/// Returns an error text when an argument names nothing.
+std::string expand_instance_paths(const std::vector<std::string>& args, std::vector<std::string>& files) {
+  std::set<std::string> seen;
+  const auto add = [&](const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+    if (seen.insert(ec ? path : canonical.string()).second) files.push_back(path);
+  };
+  for (const std::string& arg : args) {
+    std::error_code ec;
+    if (arg == io::kStdinName) return "--instances: standard input cannot hold several instances; give files or folders";
+    if (std::filesystem::is_directory(arg, ec)) {
+      std::vector<std::string> inside;
+      for (const auto& entry : std::filesystem::directory_iterator(arg, ec)) {
+        if (entry.path().extension() == ".json" && !entry.is_directory()) inside.push_back(entry.path().string());
+      }
+      if (ec) return fmt::format("--instances: {}: cannot list the folder: {}", arg, ec.message());
+      if (inside.empty()) return fmt::format("--instances: {}: the folder holds no .json file", arg);
+      std::sort(inside.begin(), inside.end());
+      for (const std::string& f : inside) add(f);
+    } else if (std::filesystem::exists(arg, ec) || !has_glob_characters(arg)) {
+      add(arg);  // a missing file is reported, like a malformed one, when it is read
+    } else {
+      glob_t matches{};
+      const int rc = ::glob(arg.c_str(), 0, nullptr, &matches);
+      std::vector<std::string> found;
+      for (std::size_t k = 0; rc == 0 && k < matches.gl_pathc; ++k) found.emplace_back(matches.gl_pathv[k]);
+      ::globfree(&matches);
+      if (found.empty()) return fmt::format("--instances: {}: no file matches the pattern", arg);
+      for (const std::string& f : found) add(f);
+    }
+  }
+  return {};
 }
 
-void draw_progress(int done, int total) {
-  constexpr int kWidth = 40;
-  const int filled = total == 0 ? kWidth : done * kWidth / total;
-  std::cerr << '\r' << "coba gap [" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(kWidth - filled), '.') << "] " << done << '/' << total << std::flush;
+study::InstanceLoad load_study_instance(const std::string& path, std::uint64_t seed) {
+  study::InstanceLoad out;
+  model::LoadResult loaded = model::load_instance(path);
+  if (!loaded.error.message.empty()) {
+    out.error = loaded.error.describe();
+  } else if (!loaded.problems.empty()) {
+    out.error = fmt::format("{}: not a meaningful instance: {}", path, loaded.problems.front().describe());
+    if (loaded.problems.size() > 1) out.error += fmt::format(" (and {} more)", loaded.problems.size() - 1);
+  } else {
+    out.instance = study::StudyInstance{path, seed, std::move(loaded.instance)};
+  }
+  return out;
 }
 
-int run_gap(const GapCommandOptions& opt) {
-  if (const std::string bad = model::check_options(opt.generate); !bad.empty()) {
+/// Only [A-Za-z0-9_.-] of `text`, for a file name.
+std::string file_token(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+    out += keep ? c : '_';
+  }
+  return out;
+}
+
+/// The rerun script of a shrunk case: the method on the instance beside it,
+/// then `coba verify` on what it returns.
+std::string reproduce_script(const study::Misbehaviour& m, const std::string& instance_path, const std::string& allocation_path,
+                             const GapCommandOptions& opt) {
+  std::string s = "#!/bin/sh\n";
+  s += fmt::format("# coba gap: {} {} (instance {}), shrunk.\n", m.method.name, m.what, m.instance.key);
+  s += "# Reruns the method on the shrunk instance beside this script and checks what it returns\n";
+  s += "# (COBA names the coba executable; default: coba on PATH).\n";
+  std::error_code ec;
+  const std::string cwd = std::filesystem::current_path(ec).string();
+  s += fmt::format("cd {} || exit 2\n", study::shell_quote(cwd));
+  if (m.method.kind == study::MethodKind::External) {
+    std::string run = study::expand_command(m.method.command, instance_path, allocation_path);
+    if (!study::names_instance(m.method.command)) run += " < " + study::shell_quote(instance_path);
+    if (!study::names_output(m.method.command)) run += " > " + study::shell_quote(allocation_path);
+    s += "COBA_SCRATCH=\"$(mktemp -d)\" || exit 2\n";
+    s += fmt::format("COBA_SEED={} COBA_INSTANCE={} COBA_TIME_LIMIT={} COBA_SCRATCH=\"$COBA_SCRATCH\" \\\n  {}\n", m.instance.seed,
+                     study::shell_quote(m.instance.key), io::human_number(opt.method_time_limit), run);
+    s += "status=$?\nrm -rf \"$COBA_SCRATCH\"\n";
+    s += fmt::format("if [ $status -ne 0 ]; then echo \"{} exited with status $status\" >&2; exit $status; fi\n", m.method.name);
+  } else {
+    s += fmt::format("\"${{COBA:-coba}}\" allocate {} --method {} -o {} || exit $?\n", study::shell_quote(instance_path),
+                     m.method.name, study::shell_quote(allocation_path));
+  }
+  s += fmt::format("exec \"${{COBA:-coba}}\" verify {} {}\n", study::shell_quote(instance_path), study::shell_quote(allocation_path));
+  return s;
+}
+
+/// Shrinks every misbehaviour and writes it under --regress-dir.
+void write_regressions(const std::vector<study::Misbehaviour>& found, const study::StudyOptions& study_options,
+                       const GapCommandOptions& opt, bool generated) {
+  std::error_code ec;
+  std::filesystem::create_directories(opt.regress_dir, ec);
+  const std::filesystem::path folder = std::filesystem::absolute(opt.regress_dir, ec);
+  for (const study::Misbehaviour& m : found) {
+    const study::Shrunk small = study::shrink_misbehaviour(m, study_options, {opt.shrink_runs, opt.shrink_seconds});
+    const std::string key =
+        generated ? fmt::format("seed{}", m.instance.seed) : file_token(std::filesystem::path(m.instance.key).stem().string());
+    const std::string stem = file_token(m.method.name) + "-" + key;
+    const std::string instance_path = (folder / (stem + ".json")).string();
+    const std::string script_path = (folder / (stem + ".sh")).string();
+    const std::string allocation_path = (folder / (stem + ".allocation.json")).string();
+    std::ostringstream text;
+    model::write_instance(text, small.instance);
+    std::string error;
+    bool written = write_file_atomically(instance_path, text.str(), error);
+    written = written && write_file_atomically(script_path, reproduce_script(m, instance_path, allocation_path, opt), error);
+    if (written) {
+      std::filesystem::permissions(script_path, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
+                                   std::filesystem::perm_options::add, ec);
+    }
+    std::cerr << fmt::format("coba gap: BUG: {} on {} {} {}; shrunk instance ({} nodes, {} bids, {} robots; {} reruns{}) {}\n",
+                             m.method.name, generated ? "seed" : "instance", m.instance.key,
+                             m.what.empty() ? study::to_string(m.outcome) : m.what, small.instance.tree.nodes.size(),
+                             small.instance.bids.size(), small.instance.robots.size(), small.runs,
+                             small.exhausted ? ", budget spent" : "",
+                             written ? "written to " + instance_path + " (rerun: sh " + script_path + ")"
+                                     : "could not be written: " + error);
+  }
+}
+
+/// The methods in study order: the built-in ones, the user's, the exact solver last.
+std::string parse_methods(const GapCommandOptions& opt, std::vector<study::MethodSpec>& methods) {
+  std::stringstream list(opt.methods);
+  for (std::string name; std::getline(list, name, ',');) {
+    const std::optional<study::MethodSpec> spec = study::parse_builtin_method(name);
+    if (!spec || spec->kind != study::MethodKind::Heuristic) {
+      return fmt::format("--methods: expected a comma-separated list of coba, greedy, traderbots, cobos, got \"{}\"", name);
+    }
+    methods.push_back(*spec);
+  }
+  for (const std::string& text : opt.external) {
+    const study::ExternalParse parsed = study::parse_external_method(text);
+    if (!parsed.ok()) return "--method: " + parsed.error;
+    methods.push_back(parsed.spec);
+  }
+  if (methods.empty()) return "no method given (--methods or --method)";
+  std::set<std::string> names;
+  for (const study::MethodSpec& m : methods) {
+    if (!names.insert(m.name).second) return fmt::format("method \"{}\" is given twice", m.name);
+  }
+  methods.push_back(study::exact_method());
+  return {};
+}
+
+int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
+  const bool generated = opt.instances.empty();
+  if (!generated) {
+    for (const std::string& name : opt.generator_option_names) {
+      if (cmd.count(name) > 0) {
+        std::cerr << "coba gap: " << name << " is a generator option; with --instances the instances are the files\n";
+        return kExitBadInput;
+      }
+    }
+    if (cmd.count("--count") > 0) {
+      std::cerr << "coba gap: --count is for generated instances; with --instances every file is studied\n";
+      return kExitBadInput;
+    }
+  } else if (const std::string bad = model::check_options(opt.generate); !bad.empty()) {
     std::cerr << "coba gap: " << bad << '\n';
     return kExitBadInput;
   }
+  study::StudyOptions so;
+  if (const std::string bad = parse_methods(opt, so.methods); !bad.empty()) {
+    std::cerr << "coba gap: " << bad << '\n';
+    return kExitBadInput;
+  }
+  if (!opt.method_memory.empty()) {
+    const std::optional<std::uint64_t> bytes = io::parse_byte_size(opt.method_memory);
+    if (!bytes) {
+      std::cerr << "coba gap: --method-memory: expected a size in bytes with an optional K, M or G (512M), got \""
+                << opt.method_memory << "\"\n";
+      return kExitBadInput;
+    }
+    so.external.memory_bytes = *bytes;
+  }
+  so.external.wall_seconds = opt.method_time_limit;
+  so.time_limit = opt.time_limit;
+  so.jobs = opt.jobs;
+
+  std::vector<std::string> files;
+  if (!generated) {
+    if (const std::string bad = expand_instance_paths(opt.instances, files); !bad.empty()) {
+      std::cerr << "coba gap: " << bad << '\n';
+      return kExitBadInput;
+    }
+    if (files.size() > static_cast<std::size_t>(study::kMaxStudyInstances)) {
+      std::cerr << fmt::format("coba gap: --instances: {} files, at most {} in one study\n", files.size(),
+                               study::kMaxStudyInstances);
+      return kExitBadInput;
+    }
+  }
   // Opened now: an unwritable --csv or --plot fails before the study, not after it.
-  OpenedOutputs outputs = open_outputs({}, {opt.csv, opt.plot});
+  OpenedOutputs outputs = open_outputs(files, {opt.csv, opt.plot});
   if (!outputs.ok()) {
     std::cerr << "coba gap: " << outputs.error << '\n';
     return kExitBadInput;
   }
-  std::vector<MethodSpec> methods;
-  std::stringstream list(opt.methods);
-  for (std::string name; std::getline(list, name, ',');) {
-    MethodSpec spec;
-    if (!parse_method_spec(name, spec) || !spec.heuristic) {
-      std::cerr << "coba gap: --methods: expected a comma-separated list of coba, greedy, traderbots, cobos, got \"" << name
-                << "\"\n";
-      return kExitBadInput;
-    }
-    methods.push_back(spec);
-  }
-  if (methods.empty()) {
-    std::cerr << "coba gap: --methods: no method given\n";
-    return kExitBadInput;
-  }
-  const MethodSpec exact{"exact", std::nullopt};
-  std::vector<MethodSpec> all = methods;
-  all.push_back(exact);
   const bool progress = show_progress(opt.progress);
+  if (progress) so.progress = draw_progress;
 
-  std::vector<StudyRow> rows;
-  std::vector<Misbehaviour> bugs;
-  int exact_optimal = 0, exact_unallocatable = 0, exact_limit = 0;
-  for (int k = 0; k < opt.count; ++k) {
+  const std::size_t count = generated ? static_cast<std::size_t>(opt.count) : files.size();
+  const study::InstanceSource source = [&](std::size_t k) {
+    const std::uint64_t seed = opt.generate.seed + static_cast<std::uint64_t>(k);
+    if (!generated) return load_study_instance(files[k], seed);
     model::GenerateOptions g = opt.generate;
-    g.seed = opt.generate.seed + static_cast<std::uint64_t>(k);
-    const model::Instance inst = model::generate_instance(g);
-    const model::IndexedInstance ix = model::index_instance(inst);
-    std::vector<StudyRow> here;
-    for (const MethodSpec& m : all) {
-      StudyRow row;
-      row.seed = g.seed;
-      row.method = m.name;
-      row.run = run_method(ix, m, {opt.time_limit, false});
-      if (row.run.allocated) {
-        const verify::Report report = verify::check_allocation(inst, row.run.allocation);
-        if (!report.valid()) {
-          row.verified = false;
-          row.violation = report.violations.front().describe();
-          bugs.push_back({g.seed, m, inst, "fails verification: " + row.violation});
-        }
-      }
-      row.rescued = rescued_by_indirect(ix, m, row.run, opt.time_limit);
-      here.push_back(std::move(row));
-    }
-    const MethodRun& ex = here.back().run;
-    if (ex.allocated && ex.proven && here.back().verified) {
-      ++exact_optimal;
-      for (StudyRow& row : here) {
-        row.optimum = ex.cost;
-        if (!row.run.allocated || !row.verified) continue;
-        row.gap = ex.cost > 0.0 ? row.run.cost / ex.cost - 1.0 : (row.run.cost <= tolerance(0.0) ? 0.0 : row.run.cost);
-        row.tie = std::abs(row.run.cost - ex.cost) <= tolerance(ex.cost);
-        if (row.run.cost < ex.cost - tolerance(ex.cost)) {
-          row.below_optimum = true;
-          const auto m = std::find_if(all.begin(), all.end(), [&](const MethodSpec& s) { return s.name == row.method; });
-          bugs.push_back({g.seed, *m, inst, fmt::format("cost {} is below the proven optimum {}", row.run.cost, ex.cost)});
-        }
-      }
-    } else if (ex.proven) {
-      ++exact_unallocatable;
-    } else {
-      ++exact_limit;
-    }
-    for (StudyRow& row : here) rows.push_back(std::move(row));
-    if (progress) draw_progress(k + 1, opt.count);
-  }
+    g.seed = seed;
+    study::InstanceLoad load;
+    load.instance = study::StudyInstance{std::to_string(seed), seed, model::generate_instance(g)};
+    return load;
+  };
+  const study::StudyResult result = study::run_study(count, source, so);
   if (progress) std::cerr << '\n';
+  for (const std::string& e : result.unreadable) std::cerr << "coba gap: skipped: " << e << '\n';
 
-  const std::vector<MethodSummary> summaries = summarise(rows, all);
-  fmt::print("coba gap: {} instances, seeds {}..{}; exact: {} optimal, {} unallocatable, {} stopped by the time limit\n",
-             opt.count, opt.generate.seed, opt.generate.seed + static_cast<std::uint64_t>(opt.count) - 1, exact_optimal,
-             exact_unallocatable, exact_limit);
-  write_table(std::cout, summaries);
+  const std::vector<study::MethodSummary> summaries = study::summarise(result.rows, so.methods);
+  const std::string exact_line = fmt::format("exact: {} optimal, {} unallocatable, {} stopped by the time limit",
+                                             result.exact_optimal, result.exact_unallocatable, result.exact_limit);
+  if (generated) {
+    fmt::print("coba gap: {} instances, seeds {}..{}; {}\n", opt.count, opt.generate.seed,
+               opt.generate.seed + static_cast<std::uint64_t>(opt.count) - 1, exact_line);
+  } else {
+    fmt::print("coba gap: {} instances from {} files ({} unreadable); {}\n", result.instances, files.size(),
+               result.unreadable.size(), exact_line);
+  }
+  study::write_table(std::cout, summaries);
+  std::cout.flush();
   bool files_ok = true;
-  if (outputs.files[0] != nullptr) files_ok &= finish_output(*outputs.files[0], [&](std::ostream& o) { write_csv(o, rows); });
+  if (outputs.files[0] != nullptr) {
+    files_ok &= finish_output(*outputs.files[0], [&](std::ostream& o) { study::write_csv(o, result.rows); });
+  }
   if (outputs.files[1] != nullptr) {
-    const std::string title = fmt::format("Optimality gap on {} instances (seed {}, {} with an optimum)", opt.count,
-                                          opt.generate.seed, exact_optimal);
-    files_ok &= finish_output(*outputs.files[1], [&](std::ostream& o) { write_gap_svg(o, summaries, title); });
+    const std::string title =
+        generated ? fmt::format("Optimality gap on {} instances (seed {}, {} with an optimum)", opt.count, opt.generate.seed,
+                                result.exact_optimal)
+                  : fmt::format("Optimality gap on {} instances ({} with an optimum)", result.instances, result.exact_optimal);
+    files_ok &= finish_output(*outputs.files[1], [&](std::ostream& o) { study::write_gap_svg(o, summaries, title); });
   }
   if (!files_ok) return kExitBadInput;
-  if (bugs.empty()) return kExitOk;
-
-  // Every misbehaviour is a bug in coba: keep the smallest instance showing it.
-  std::error_code ec;
-  std::filesystem::create_directories(opt.regress_dir, ec);
-  for (const Misbehaviour& b : bugs) {
-    const bool below = b.what.find("below the proven optimum") != std::string::npos;
-    const model::Instance small = shrink_instance(
-        b.instance, [&](const model::Instance& x) { return still_fails(x, b.method, below, opt.time_limit); });
-    const std::string path =
-        (std::filesystem::path(opt.regress_dir) / fmt::format("{}-seed{}.json", b.method.name, b.seed)).string();
-    const bool written = write_output(path, "shrunk instance", [&](std::ostream& o) { model::write_instance(o, small); });
-    std::cerr << fmt::format("coba gap: BUG: {} on seed {} {}; shrunk instance ({} nodes, {} bids, {} robots) {}\n",
-                             b.method.name, b.seed, b.what, small.tree.nodes.size(), small.bids.size(), small.robots.size(),
-                             written ? "written to " + path + " (rerun: coba allocate " + path + " --method " +
-                                           b.method.name + " -o A.json && coba verify " + path + " A.json)"
-                                     : "could not be written");
-  }
-  return kExitNegative;
+  // Every misbehaviour is a bug (in coba, or in the user's allocator): keep the smallest instance showing it.
+  if (!result.misbehaviours.empty()) write_regressions(result.misbehaviours, so, opt, generated);
+  if (!result.unreadable.empty()) return kExitBadInput;
+  return result.misbehaviours.empty() ? kExitOk : kExitNegative;
 }
 
 }  // namespace
@@ -184,22 +311,50 @@ int run_gap(const GapCommandOptions& opt) {
 void add_gap_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<GapCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "gap", "The gap study: heuristics against the exact optimum on generated instances (docs/gap-study.md); exit 0 "
-             "done, 1 some allocation failed verification or beat the optimum (shrunk instances under --regress-dir), "
-             "2 bad input");
+      "gap", "The gap study: heuristics and your allocators against the exact optimum, on generated instances or your "
+             "files (docs/gap-study.md, docs/external-allocators.md); exit 0 done, 1 some method misbehaved (shrunk "
+             "instances under --regress-dir), 2 bad input or an unreadable instance");
+  const std::size_t before = cmd->get_options().size();
   add_generate_options(*cmd, opt->generate);
-  cmd->add_option("--count", opt->count, fmt::format("Number of instances, at most {} (instance k uses seed + k)", kMaxGapCount))
-      ->check(between(1, kMaxGapCount))
+  for (std::size_t k = before; k < cmd->get_options().size(); ++k) {
+    const std::string name = cmd->get_options()[k]->get_name();
+    if (name != "--seed") opt->generator_option_names.push_back(name);
+  }
+  cmd->add_option("--count", opt->count,
+                  fmt::format("Number of generated instances, at most {} (instance k uses seed + k)", study::kMaxStudyInstances))
+      ->check(between(1, study::kMaxStudyInstances))
       ->capture_default_str();
-  cmd->add_option("--methods", opt->methods, "Comma-separated heuristics (the exact solver always runs)")->capture_default_str();
+  cmd->add_option("--instances", opt->instances,
+                  "Study these instance files instead (files, folders of .json files, quoted globs); instance k gets "
+                  "COBA_SEED seed + k")
+      ->expected(1, -1);
+  cmd->add_option("--methods", opt->methods, "Comma-separated heuristics, or \"\" for none (the exact solver always runs)")
+      ->capture_default_str();
+  cmd->add_option("--method", opt->external,
+                  "Your allocator: NAME=cmd:'COMMAND' (repeatable; docs/external-allocators.md)");
+  cmd->add_option("--method-time-limit", opt->method_time_limit,
+                  "Wall-clock seconds per run of an external method, its process group killed after (0: none)")
+      ->check(at_least(0))
+      ->capture_default_str();
+  cmd->add_option("--method-memory", opt->method_memory, "Address-space limit per run of an external method (512M, 2G)");
+  cmd->add_option("--jobs", opt->jobs, fmt::format("Instances worked on at once, at most {} (results do not depend on it)", kMaxJobs))
+      ->check(between(1, kMaxJobs))
+      ->capture_default_str();
   cmd->add_option("--csv", opt->csv, "Write one row per instance and method");
   cmd->add_option("--plot", opt->plot, "Write the gap distribution per method as SVG (empirical CDF)");
-  cmd->add_option("--time-limit", opt->time_limit, "Seconds per exact solve (0: none); stopped instances have no optimum")
+  cmd->add_option("--time-limit", opt->time_limit,
+                  "Seconds per exact solve (0: none); a stopped instance keeps its proven lower bound")
       ->check(at_least(0));
   cmd->add_option("--regress-dir", opt->regress_dir, "Folder for shrunk instances a method misbehaves on")
       ->capture_default_str();
+  cmd->add_option("--shrink-runs", opt->shrink_runs, "Most reruns of a method to shrink one misbehaviour")
+      ->check(between(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--shrink-seconds", opt->shrink_seconds, "Most seconds to shrink one misbehaviour (0: no limit)")
+      ->check(at_least(0))
+      ->capture_default_str();
   cmd->add_flag("--progress", opt->progress, "Show the progress bar even when stderr is not a terminal");
-  cmd->callback([opt, &exit_code] { exit_code = run_gap(*opt); });
+  cmd->callback([opt, cmd, &exit_code] { exit_code = run_gap(*opt, *cmd); });
 }
 
 }  // namespace coba::apps

@@ -1,4 +1,5 @@
 #include "coba/io/input.hpp"
+#include "coba/io/number.hpp"
 
 #include <algorithm>
 #include <array>
@@ -55,21 +56,7 @@ std::string size_text(std::uint64_t bytes) {
 std::uint64_t max_input_bytes() {
   const char* env = std::getenv("COBA_MAX_INPUT_BYTES");
   if (env == nullptr || *env == '\0') return kDefaultMaxInputBytes;
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long n = std::strtoull(env, &end, 10);
-  std::uint64_t scale = 1;
-  if (end != nullptr && *end != '\0') {
-    switch (*end) {
-      case 'K': case 'k': scale = 1ULL << 10U; break;
-      case 'M': case 'm': scale = 1ULL << 20U; break;
-      case 'G': case 'g': scale = 1ULL << 30U; break;
-      default: return kDefaultMaxInputBytes;
-    }
-    if (end[1] != '\0') return kDefaultMaxInputBytes;
-  }
-  if (errno != 0 || end == env || n == 0 || n > UINT64_MAX / scale) return kDefaultMaxInputBytes;
-  return n * scale;
+  return parse_byte_size(env).value_or(kDefaultMaxInputBytes);
 }
 
 std::string source_name(std::string_view path) { return path == kStdinName ? std::string(kStdinSource) : std::string(path); }

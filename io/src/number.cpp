@@ -28,4 +28,27 @@ std::string count_of(long long count, const std::string& singular, const std::st
   return fmt::format("{} {}", count, count == 1 ? singular : plural);
 }
 
+std::optional<std::uint64_t> parse_byte_size(std::string_view text) {
+  std::uint64_t n = 0;
+  std::size_t k = 0;
+  for (; k < text.size() && text[k] >= '0' && text[k] <= '9'; ++k) {
+    const auto digit = static_cast<std::uint64_t>(text[k] - '0');
+    if (n > (UINT64_MAX - digit) / 10) return std::nullopt;
+    n = n * 10 + digit;
+  }
+  if (k == 0 || n == 0) return std::nullopt;
+  std::uint64_t scale = 1;
+  if (k < text.size()) {
+    switch (text[k]) {
+      case 'K': case 'k': scale = 1ULL << 10U; break;
+      case 'M': case 'm': scale = 1ULL << 20U; break;
+      case 'G': case 'g': scale = 1ULL << 30U; break;
+      default: return std::nullopt;
+    }
+    if (k + 1 != text.size()) return std::nullopt;
+  }
+  if (n > UINT64_MAX / scale) return std::nullopt;
+  return n * scale;
+}
+
 }  // namespace coba::io

@@ -1,6 +1,5 @@
 // coba allocate and coba gap, run as a user would (exit codes, files, the
-// messages on bad input), and the gap study's own pieces: quantiles and the
-// shrinking of an instance a method misbehaves on.
+// messages on bad input). The study's engine is tested in tests/study/.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,9 +10,6 @@
 #include <vector>
 #include <sys/wait.h>
 
-#include "coba/gap_study.hpp"
-#include "coba/model/generate.hpp"
-#include "coba/model/validate.hpp"
 
 namespace {
 
@@ -142,7 +138,8 @@ TEST(GapCli, TableCsvAndPlotDeterministicPerSeed) {
   EXPECT_EQ(r.output.find("coba gap ["), std::string::npos) << "no progress bar unless asked or on a terminal";
   const std::string text = read(csv1);
   EXPECT_EQ(text.substr(0, text.find('\n')),
-            "seed,method,status,cost,optimum,gap,tie,reason,uses_indirect,rescued_by_indirect,verified,seconds");
+            "instance,seed,method,outcome,cost,optimum,lower_bound,gap,gap_at_most,tie,reason,uses_indirect,rescued_by_indirect,"
+            "detail,seconds");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 12 * 5);
   const std::string plot = read(svg);
   EXPECT_EQ(plot.rfind("<svg", 0), 0u);
@@ -192,7 +189,7 @@ TEST(GapCli, PrintsSeedsAsIntegers) {
   const CommandRun r = run("gap --count 2 --seed 12345678901234567 --robots 3 --max-nodes 6 --methods greedy --csv " + csv);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("seeds 12345678901234567..12345678901234568;"), std::string::npos) << r.output;
-  EXPECT_NE(read(csv).find("\n12345678901234568,greedy,"), std::string::npos) << read(csv);
+  EXPECT_NE(read(csv).find("\n12345678901234568,12345678901234568,greedy,"), std::string::npos) << read(csv);
 }
 
 TEST(GapCli, TableHeadersAreOneTokenEach) {
@@ -213,41 +210,9 @@ TEST(GapCli, TableHeadersAreOneTokenEach) {
   };
   const std::vector<std::string> names = tokens(header);
   EXPECT_EQ(names, (std::vector<std::string>{"method", "alloc", "gap_mean", "gap_median", "gap_p90", "gap_p99", "gap_max", "ties",
-                                             "ms_median", "ms_mean", "fail_ca/rc/t/lim", "rescued", "invalid"}));
+                                             "gap_ub_median", "ms_median", "ms_mean", "fail_ca/rc/t/lim/other", "rescued",
+                                             "invalid", "below", "malformed", "crash", "timeout", "oom"}));
   EXPECT_EQ(tokens(row).size(), names.size()) << row;
-}
-
-TEST(GapStudy, QuantilesByNearestRank) {
-  const std::vector<double> v{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  EXPECT_EQ(coba::apps::quantile(v, 0.5), 5);
-  EXPECT_EQ(coba::apps::quantile(v, 0.9), 9);
-  EXPECT_EQ(coba::apps::quantile(v, 0.99), 10);
-  EXPECT_EQ(coba::apps::quantile(v, 0.0), 1);
-  EXPECT_EQ(coba::apps::quantile({}, 0.5), 0);
-}
-
-TEST(GapStudy, ShrinkKeepsTheFailureAndAValidInstance) {
-  coba::model::GenerateOptions g;
-  g.seed = 11;
-  g.max_nodes = 20;
-  const coba::model::Instance big = coba::model::generate_instance(g);
-  ASSERT_GT(big.bids.size(), 3u);
-  const std::string leaf = big.bids.front().node;
-  // "Fails" while some bid on that node remains: the minimum is one node
-  // path down to it with a single bid on it.
-  const auto fails = [&](const coba::model::Instance& x) {
-    return std::any_of(x.bids.begin(), x.bids.end(), [&](const coba::model::Bid& b) { return b.node == leaf; });
-  };
-  const coba::model::Instance small = coba::apps::shrink_instance(big, fails);
-  EXPECT_TRUE(coba::model::validate(small).empty());
-  EXPECT_TRUE(fails(small));
-  EXPECT_EQ(small.bids.size(), 1u);
-  EXPECT_LT(small.tree.nodes.size(), big.tree.nodes.size());
-  EXPECT_TRUE(small.auction.reserves.empty());
-  for (const coba::model::TaskNode& n : small.tree.nodes) {
-    EXPECT_TRUE(n.interval_constraints.empty()) << n.id;
-    EXPECT_TRUE(n.window.empty()) << n.id;
-  }
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 // instance and allocation formats) keeps full precision and does not use this.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace coba::io {
 
@@ -20,5 +23,10 @@ inline constexpr double kDefaultResolution = 1e-6;
 
 /// "1 robot", "2 robots": `count` and the noun, plural unless count is 1.
 [[nodiscard]] std::string count_of(long long count, const std::string& singular, const std::string& plural);
+
+/// A size in bytes as people write it: digits and an optional K, M or G
+/// (binary: 2^10, 2^20, 2^30; either case). nullopt for anything else, for
+/// 0, and for sizes beyond 2^64 − 1.
+[[nodiscard]] std::optional<std::uint64_t> parse_byte_size(std::string_view text);
 
 }  // namespace coba::io
