@@ -1,6 +1,10 @@
 coba_test(test_cli SOURCES test_cli.cpp DEPS coba::temporal)
 target_compile_definitions(test_cli PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
 add_dependencies(test_cli coba)
+# coba verify over many allocations: several files, --pairs lists, --json and --jsonl.
+coba_test(test_verify_batch SOURCES test_verify_batch.cpp DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_verify_batch PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
+add_dependencies(test_verify_batch coba)
 # coba allocate and coba gap, run as a user would; the study's own pieces
 # (shrinking, quantiles) are compiled in and tested directly.
 coba_test(test_gap_cli SOURCES test_gap_cli.cpp ${PROJECT_SOURCE_DIR}/apps/coba/gap_study.cpp

@@ -61,14 +61,20 @@ TEST(VerifyCli, InvalidAllocationPrintsEveryViolationAndExitsOne) {
 TEST(VerifyCli, JsonReportParses) {
   const CommandRun r = run("verify --json " + kInstance + " " + data("relay.invalid.json"), false);
   EXPECT_EQ(r.code, 1);
+  // One allocation is one result of the batch document (coba-verify-report 1).
   const nlohmann::json doc = nlohmann::json::parse(r.output);
-  EXPECT_EQ(doc["valid"], false);
-  EXPECT_EQ(doc["violations"].size(), 9U);
-  EXPECT_EQ(doc["violations"][0]["rule"], "allen");
-  EXPECT_EQ(doc["computed_total_cost"], 61.0);
+  EXPECT_EQ(doc["format"], "coba-verify-report 1");
+  ASSERT_EQ(doc["results"].size(), 1U);
+  const nlohmann::json& result = doc["results"][0];
+  EXPECT_EQ(result["status"], "invalid");
+  EXPECT_EQ(result["valid"], false);
+  EXPECT_EQ(result["violations"].size(), 9U);
+  EXPECT_EQ(result["violations"][0]["rule"], "allen");
+  EXPECT_EQ(result["computed_total_cost"], 61.0);
+  EXPECT_EQ(doc["summary"]["invalid"], 1);
   const CommandRun ok = run("verify --json " + kInstance + " " + data("relay.valid.json"), false);
   EXPECT_EQ(ok.code, 0);
-  EXPECT_EQ(nlohmann::json::parse(ok.output)["valid"], true);
+  EXPECT_EQ(nlohmann::json::parse(ok.output)["results"][0]["valid"], true);
 }
 
 TEST(VerifyCli, EpsilonOption) {

@@ -1,4 +1,6 @@
-// The report as JSON (`coba verify --json`):
+// The report as JSON: the members of each checked result of `coba verify
+// --json` and `--jsonl`, after its instance, allocation and status
+// (docs/command-line.md, "coba verify: many allocations"):
 //   {"valid": bool, "epsilon": e, "computed_total_cost": x | null,
 //    "violations": [{"rule", "message", "hint", "nodes", "robots", "awards", "points"}],
 //    "intervals": [{"node", "start", "end", "awarded", "award", "checked", "partial"}],
