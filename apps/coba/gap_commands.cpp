@@ -133,8 +133,10 @@ std::string reproduce_script(const study::Misbehaviour& m, const std::string& in
   const std::string cwd = std::filesystem::current_path(ec).string();
   s += fmt::format("cd {} || exit 2\n", study::shell_quote(cwd));
   if (m.method.kind == study::MethodKind::External) {
-    std::string run = study::expand_command(m.method.command, instance_path, allocation_path);
-    if (!study::names_instance(m.method.command)) run += " < " + study::shell_quote(instance_path);
+    // Run as coba runs it: the whole command line by /bin/sh -c, so that a
+    // redirection applies to all of it.
+    std::string run = "/bin/sh -c " + study::shell_quote(study::expand_command(m.method.command, instance_path, allocation_path));
+    run += " < " + (study::names_instance(m.method.command) ? std::string("/dev/null") : study::shell_quote(instance_path));
     if (!study::names_output(m.method.command)) run += " > " + study::shell_quote(allocation_path);
     s += "COBA_SCRATCH=\"$(mktemp -d)\" || exit 2\n";
     s += fmt::format("COBA_SEED={} COBA_INSTANCE={} COBA_TIME_LIMIT={} COBA_SCRATCH=\"$COBA_SCRATCH\" \\\n  {}\n", m.instance.seed,
