@@ -215,4 +215,73 @@ TEST(GapCli, TableHeadersAreOneTokenEach) {
   EXPECT_EQ(tokens(row).size(), names.size()) << row;
 }
 
+TEST(GapCli, StudiesTheUsersInstancesAndSkipsBadOnes) {
+  const auto dir = scratch("instances");
+  std::filesystem::remove_all(dir / "set");
+  std::filesystem::create_directories(dir / "set");
+  for (const char* example : {"fig3", "disaster", "decomposition"}) {
+    std::filesystem::copy_file(source(std::string("data/examples/") + example + "/instance.json"),
+                               dir / "set" / (std::string(example) + ".json"));
+  }
+  std::ofstream(dir / "set" / "broken.json") << "{\"format\": \"coba-instance 1\",\n  \"robots\": [}\n";
+  std::ofstream(dir / "set" / "notes.txt") << "not an instance, and not a .json file: not studied\n";
+  const std::string csv = (dir / "files.csv").string();
+  const std::string impossible = source("data/examples/impossible/instance.json");
+  const CommandRun r = run("gap --instances " + (dir / "set").string() + " " + impossible + " '" + source("data/examples/fig*/instance.json") +
+                           "' --methods coba,greedy --csv " + csv);
+  EXPECT_EQ(r.code, 2) << "an unreadable instance: " << r.output;
+  EXPECT_NE(r.output.find("coba gap: skipped: " + (dir / "set" / "broken.json").string() + ":2:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("5 instances from 6 files (1 unreadable)"), std::string::npos) << r.output;
+  const std::string text = read(csv);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 5 * 3) << text;
+  EXPECT_NE(text.find("\n" + (dir / "set" / "fig3.json").string() + ",4,coba,valid,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n" + impossible + ",5,"), std::string::npos) << "the file's index gives its seed\n" << text;
+  EXPECT_EQ(text.find("notes.txt"), std::string::npos);
+  // Without the broken file the study exits 0.
+  std::filesystem::remove(dir / "set" / "broken.json");
+  EXPECT_EQ(run("gap --instances " + (dir / "set").string() + " --methods greedy").code, 0);
+}
+
+TEST(GapCli, InstancesRefuseGeneratorOptionsAndNamesThatMatchNothing) {
+  const std::string fig3 = source("data/examples/fig3/instance.json");
+  const CommandRun robots = run("gap --instances " + fig3 + " --robots 8");
+  EXPECT_EQ(robots.code, 2);
+  EXPECT_NE(robots.output.find("--robots is a generator option"), std::string::npos) << robots.output;
+  const CommandRun count = run("gap --instances " + fig3 + " --count 3");
+  EXPECT_EQ(count.code, 2);
+  EXPECT_NE(count.output.find("--count"), std::string::npos) << count.output;
+  EXPECT_EQ(run("gap --instances " + fig3 + " --seed 9 --methods greedy").code, 0) << "--seed numbers the files";
+  const CommandRun none = run("gap --instances '" + source("data/examples/*/nothing-*.json") + "'");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.output.find("no file matches"), std::string::npos) << none.output;
+  const CommandRun missing = run("gap --instances /nonexistent/i.json --methods greedy");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("skipped: /nonexistent/i.json: cannot open"), std::string::npos) << missing.output;
+}
+
+TEST(GapCli, ExternalMethodOptionsAreChecked) {
+  for (const char* bad : {"--method mine", "--method 'greedy=cmd:true'", "--method 'a b=cmd:true'", "--method 'm=true'",
+                          "--method 'm=cmd:true' --method 'm=cmd:false'", "--method 'm=cmd:true' --method-memory 12X",
+                          "--method 'm=cmd:true' --method-memory 0", "--method 'm=cmd:true' --jobs 0",
+                          "--method 'm=cmd:true' --method-time-limit -1", "--methods '' "}) {
+    const CommandRun r = run(std::string("gap --count 1 ") + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
+    EXPECT_EQ(r.output.find("coba gap: 1 instances"), std::string::npos) << bad << ": refused before the study";
+  }
+}
+
+TEST(GapCli, JobsDoNotChangeTheStudy) {
+  // Built-in methods and an external one (coba itself through the protocol).
+  const std::string external = std::string("--method 'via-coba=cmd:") + COBA_EXE + " allocate --method cobos {instance} -o {output} >/dev/null'";
+  const std::string args = "gap --count 16 --seed 40 --robots 4 --max-nodes 14 --methods coba,greedy " + external;
+  const std::string one = (scratch("jobs") / "one.csv").string(), two = (scratch("jobs") / "two.csv").string();
+  const CommandRun serial = run(args + " --jobs 1 --csv " + one);
+  ASSERT_EQ(serial.code, 0) << serial.output;
+  const CommandRun parallel = run(args + " --jobs 2 --progress --csv " + two);
+  ASSERT_EQ(parallel.code, 0) << parallel.output;
+  EXPECT_NE(parallel.output.find("16/16"), std::string::npos) << "the bar counts instances\n" << parallel.output;
+  EXPECT_EQ(without_timing(read(one)), without_timing(read(two)));
+  EXPECT_NE(read(one).find(",via-coba,valid,"), std::string::npos) << read(one);
+}
+
 }  // namespace
