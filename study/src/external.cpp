@@ -1,5 +1,6 @@
 #include "coba/study/external.hpp"
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
@@ -79,6 +80,17 @@ MethodRun read_answer(const ProcessResult& p, const MethodSpec& spec, const std:
   return run;
 }
 
+/// A shell that does not exec its last command (dash) reports a command
+/// killed by signal n as exit status 128 + n. For the signals a crash sends,
+/// that is a crash, not "no allocation". 0 when the status is no such report.
+int shell_reported_signal(int exit_code) {
+  const int signal = exit_code - 128;
+  for (const int crash : {SIGILL, SIGTRAP, SIGABRT, SIGBUS, SIGFPE, SIGKILL, SIGSEGV, SIGSYS}) {
+    if (signal == crash) return signal;
+  }
+  return 0;
+}
+
 }  // namespace
 
 std::string shell_quote(std::string_view text) {
@@ -149,7 +161,9 @@ MethodRun run_external(const model::Instance& instance, const MethodSpec& spec, 
                                : ended(RunEnd::Crashed, "killed by " + signal_name(p.signal));
       break;
     case ProcessEnd::Exited:
-      if (p.exit_code == 0) {
+      if (const int signal = shell_reported_signal(p.exit_code); signal != 0 && !p.memory_exhausted) {
+        run = ended(RunEnd::Crashed, fmt::format("killed by {} (exit status {} from the shell)", signal_name(signal), p.exit_code));
+      } else if (p.exit_code == 0) {
         run = read_answer(p, spec, output_path);
       } else if (p.memory_exhausted) {
         run = ended(RunEnd::OutOfMemory, last_line(p.stderr_tail));

@@ -136,6 +136,12 @@ TEST(External, EveryWayARunCanEnd) {
   EXPECT_NE(r.explanation.find("SIGSEGV"), std::string::npos) << r.explanation;
   EXPECT_EQ(coba::study::judge(a.instance, r, &a.exact, detail), Outcome::Crashed);
 
+  // dash does not exec a lone command: the shell reports the signal as 128 + n.
+  r = run_external(a.instance, "sh -c 'kill -ABRT $$'; exit $?");
+  EXPECT_EQ(r.end, RunEnd::Crashed) << r.explanation;
+  EXPECT_NE(r.explanation.find("SIGABRT (exit status 134"), std::string::npos) << r.explanation;
+  EXPECT_EQ(run_external(a.instance, "exit 130").end, RunEnd::NoAllocation) << "SIGINT is no crash";
+
   r = run_external(a.instance, "sleep 20", 0.2);
   EXPECT_EQ(r.end, RunEnd::TimedOut);
   EXPECT_LT(r.seconds, 10.0) << "killed at the limit, not at the end";
