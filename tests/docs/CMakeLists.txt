@@ -1,3 +1,8 @@
 # Every JSON example in docs/ is checked by the command it documents.
 add_test(NAME docs_json_examples COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_examples.py
   ${PROJECT_SOURCE_DIR}/docs $<TARGET_FILE:coba> ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+
+# The example external allocator (docs/external-allocators.md) allocates only what `coba verify` accepts.
+add_test(NAME example_allocator_greedy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_example_allocators.py
+  $<TARGET_FILE:coba> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/allocator-scratch)
+set_tests_properties(example_allocator_greedy PROPERTIES TIMEOUT 120)
