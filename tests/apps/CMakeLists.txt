@@ -9,6 +9,10 @@ add_dependencies(test_verify_batch coba)
 coba_test(test_gap_cli SOURCES test_gap_cli.cpp DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_gap_cli PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
 add_dependencies(test_gap_cli coba)
+# The example allocators of data/examples/allocators/ through coba gap --method NAME=cmd:...
+coba_test(test_external_allocators SOURCES test_external_allocators.cpp)
+target_compile_definitions(test_external_allocators PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
+add_dependencies(test_external_allocators coba)
 # The front `coba` and the full executable it execs (apps/coba/dispatch.hpp).
 coba_test(test_dispatch SOURCES test_dispatch.cpp)
 target_compile_definitions(test_dispatch PRIVATE COBA_EXE="$<TARGET_FILE:coba>" COBA_FULL_EXE="$<TARGET_FILE:coba-full>"
