@@ -5,33 +5,19 @@
 // scripts reproduce them.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 #include <vector>
+
+#include "common/run_command.hpp"
 
 namespace {
 
-struct CommandRun {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
+using coba::testing::CommandRun;
 
-CommandRun shell(const std::string& command) {
-  CommandRun r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t got = 0;
-  while ((got = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), got);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandRun shell(const std::string& command) { return coba::testing::run_command(command); }
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
