@@ -126,7 +126,8 @@ std::string file_token(const std::string& text) {
 std::string reproduce_script(const study::Misbehaviour& m, const std::string& instance_path, const std::string& allocation_path,
                              const GapCommandOptions& opt) {
   std::string s = "#!/bin/sh\n";
-  s += fmt::format("# coba gap: {} {} (instance {}), shrunk.\n", m.method.name, m.what, m.instance.key);
+  s += fmt::format("# coba gap: {} on instance {}: {}; the instance beside this script is that one shrunk.\n", m.method.name,
+                   m.instance.key, m.what);
   s += "# Reruns the method on the shrunk instance beside this script and checks what it returns\n";
   s += "# (COBA names the coba executable; default: coba on PATH).\n";
   std::error_code ec;
@@ -157,8 +158,11 @@ void write_regressions(const std::vector<study::Misbehaviour>& found, const stud
   std::error_code ec;
   std::filesystem::create_directories(opt.regress_dir, ec);
   const std::filesystem::path folder = std::filesystem::absolute(opt.regress_dir, ec);
-  for (const study::Misbehaviour& m : found) {
-    const study::Shrunk small = study::shrink_misbehaviour(m, study_options, {opt.shrink_runs, opt.shrink_seconds});
+  // Shrunk --jobs at a time: each case reruns the method many times.
+  const std::vector<study::Shrunk> shrunk = study::shrink_all(found, study_options, {opt.shrink_runs, opt.shrink_seconds});
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    const study::Misbehaviour& m = found[k];
+    const study::Shrunk& small = shrunk[k];
     const std::string key =
         generated ? fmt::format("seed{}", m.instance.seed) : file_token(std::filesystem::path(m.instance.key).stem().string());
     const std::string stem = file_token(m.method.name) + "-" + key;

@@ -220,11 +220,12 @@ void print_report(const std::string& allocation, const model::Allocation& a, con
   for (const verify::Violation& v : report.violations) fmt::print("{}\n", v.describe());
   const std::string cost = report.computed_total_cost ? fmt::format("total cost {}", io::human_number(*report.computed_total_cost, epsilon))
                                                       : std::string("total cost unknown");
+  const std::string awards = io::count_of(static_cast<long long>(a.awards.size()), "award", "awards");
   if (report.valid()) {
-    fmt::print("{}: valid ({} awards, {})\n", io::source_name(allocation), a.awards.size(), cost);
+    fmt::print("{}: valid ({}, {})\n", io::source_name(allocation), awards, cost);
   } else {
-    fmt::print("{}: INVALID: {} violation{} ({} awards, {})\n", io::source_name(allocation), report.violations.size(),
-               report.violations.size() == 1 ? "" : "s", a.awards.size(), cost);
+    fmt::print("{}: INVALID: {} ({}, {})\n", io::source_name(allocation),
+               io::count_of(static_cast<long long>(report.violations.size()), "violation", "violations"), awards, cost);
   }
 }
 

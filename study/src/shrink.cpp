@@ -5,6 +5,7 @@
 
 #include "coba/model/indexed.hpp"
 #include "coba/model/validate.hpp"
+#include "parallel.hpp"
 
 namespace coba::study {
 
@@ -156,6 +157,14 @@ bool still_misbehaves(const Misbehaviour& original, const model::Instance& candi
 Shrunk shrink_misbehaviour(const Misbehaviour& original, const StudyOptions& options, const ShrinkBudget& budget) {
   return shrink_instance(
       original.instance.instance, [&](const model::Instance& x) { return still_misbehaves(original, x, options); }, budget);
+}
+
+std::vector<Shrunk> shrink_all(const std::vector<Misbehaviour>& found, const StudyOptions& options, const ShrinkBudget& budget) {
+  std::vector<Shrunk> out(found.size());
+  detail::parallel_for(
+      found.size(), options.jobs, [&](std::size_t k) { out[k] = shrink_misbehaviour(found[k], options, budget); },
+      [](std::size_t) {});
+  return out;
 }
 
 }  // namespace coba::study

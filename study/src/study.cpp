@@ -1,16 +1,13 @@
 #include "coba/study/study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <fmt/format.h>
-#include <mutex>
-#include <thread>
 
 #include "coba/io/number.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/verify/check.hpp"
+#include "parallel.hpp"
 
 namespace coba::study {
 namespace {
@@ -165,34 +162,13 @@ Outcome judge(const model::Instance& instance, MethodRun& run, const MethodRun* 
 
 StudyResult run_study(std::size_t count, const InstanceSource& source, const StudyOptions& options) {
   std::vector<InstanceWork> done(count);
-  std::atomic<std::size_t> next{0};
-  std::mutex progress_mutex;
   std::size_t finished = 0;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < count; k = next++) {
-      try {
-        done[k] = work_on_source(source, k, options);
-      } catch (...) {
-        const std::lock_guard lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-        next = count;  // stop handing out work
-        return;
-      }
-      const std::lock_guard lock(progress_mutex);
-      ++finished;
-      if (options.progress) options.progress(finished, count);
-    }
-  };
-  const auto threads = static_cast<std::size_t>(std::max(1, options.jobs));
-  if (threads == 1 || count <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < std::min(threads, count); ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  detail::parallel_for(
+      count, options.jobs, [&](std::size_t k) { done[k] = work_on_source(source, k, options); },
+      [&](std::size_t) {
+        ++finished;
+        if (options.progress) options.progress(finished, count);
+      });
 
   StudyResult result;
   for (InstanceWork& w : done) {

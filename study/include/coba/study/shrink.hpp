@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include "coba/model/instance.hpp"
 #include "coba/study/study.hpp"
@@ -37,5 +38,10 @@ struct Shrunk {
 
 /// The misbehaviour's instance shrunk with still_misbehaves().
 [[nodiscard]] Shrunk shrink_misbehaviour(const Misbehaviour& original, const StudyOptions& options, const ShrinkBudget& budget);
+
+/// Every misbehaviour shrunk, in their order, options.jobs at a time (each
+/// with its own budget).
+[[nodiscard]] std::vector<Shrunk> shrink_all(const std::vector<Misbehaviour>& found, const StudyOptions& options,
+                                             const ShrinkBudget& budget);
 
 }  // namespace coba::study
