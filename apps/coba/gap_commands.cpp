@@ -157,7 +157,8 @@ void write_regressions(const std::vector<study::Misbehaviour>& found, const stud
                        const GapCommandOptions& opt, bool generated) {
   std::error_code ec;
   std::filesystem::create_directories(opt.regress_dir, ec);
-  const std::filesystem::path folder = std::filesystem::absolute(opt.regress_dir, ec);
+  // As the user named it: the scripts cd to the folder the study ran in first.
+  const std::filesystem::path folder = opt.regress_dir;
   // Shrunk --jobs at a time: each case reruns the method many times.
   const std::vector<study::Shrunk> shrunk = study::shrink_all(found, study_options, {opt.shrink_runs, opt.shrink_seconds});
   for (std::size_t k = 0; k < found.size(); ++k) {
@@ -178,10 +179,15 @@ void write_regressions(const std::vector<study::Misbehaviour>& found, const stud
       std::filesystem::permissions(script_path, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
                                    std::filesystem::perm_options::add, ec);
     }
-    std::cerr << fmt::format("coba gap: BUG: {} on {} {} {}; shrunk instance ({} nodes, {} bids, {} robots; {} reruns{}) {}\n",
-                             m.method.name, generated ? "seed" : "instance", m.instance.key,
-                             m.what.empty() ? study::to_string(m.outcome) : m.what, small.instance.tree.nodes.size(),
-                             small.instance.bids.size(), small.instance.robots.size(), small.runs,
+    const auto count = [](std::size_t n, const char* one, const char* many) {
+      return io::count_of(static_cast<long long>(n), one, many);
+    };
+    std::cerr << fmt::format("coba gap: BUG: {} on {} {}: {}; shrunk instance ({}, {}, {}; {}{}) {}\n", m.method.name,
+                             generated ? "seed" : "instance", m.instance.key,
+                             m.what.empty() ? study::to_string(m.outcome) : m.what,
+                             count(small.instance.tree.nodes.size(), "node", "nodes"),
+                             count(small.instance.bids.size(), "bid", "bids"),
+                             count(small.instance.robots.size(), "robot", "robots"), count(static_cast<std::size_t>(small.runs), "rerun", "reruns"),
                              small.exhausted ? ", budget spent" : "",
                              written ? "written to " + instance_path + " (rerun: sh " + script_path + ")"
                                      : "could not be written: " + error);

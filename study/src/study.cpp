@@ -128,7 +128,7 @@ Outcome judge(const model::Instance& instance, MethodRun& run, const MethodRun* 
     case RunEnd::NoAllocation:
       detail = run.explanation;
       return Outcome::NoAllocation;
-    case RunEnd::Malformed: detail = run.explanation; return Outcome::Malformed;
+    case RunEnd::Malformed: detail = "malformed output: " + run.explanation; return Outcome::Malformed;
     case RunEnd::Crashed: detail = run.explanation; return Outcome::Crashed;
     case RunEnd::TimedOut: detail = run.explanation; return Outcome::TimedOut;
     case RunEnd::OutOfMemory: detail = run.explanation; return Outcome::OutOfMemory;

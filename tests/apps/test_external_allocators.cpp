@@ -78,7 +78,7 @@ TEST_F(ExampleAllocators, EveryOutcomeIsCountedAndEveryFailureShrunk) {
   }
   EXPECT_NE(table["broken"]["alloc"], "0.0%") << "some answers are valid\n" << r.output;
   EXPECT_NE(table["broken"]["fail_ca/rc/t/lim/other"], "0/0/0/0/0") << "some are refusals\n" << r.output;
-  EXPECT_NE(r.output.find("broken on seed 2 killed by SIGSEGV"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("broken on seed 2: killed by SIGSEGV"), std::string::npos) << r.output;
 
   // Each invalid, malformed or crashing run is shrunk to a small instance,
   // beside a script that reproduces it.
