@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/syscall.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -288,6 +289,10 @@ ProcessResult run_process(const ProcessRequest& request) {
   if (limits.wall_seconds > 0.0)  // capped at 30 years so that the conversion cannot overflow
     deadline = start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(std::min(limits.wall_seconds, 1e9)));
+  // Readable once the child exits, so that coba wakes at once rather than at
+  // its next look (-1 where the kernel has no pidfd: then every kExitCheckMs).
+  // (The system call itself: glibc 2.36's <sys/pidfd.h> lacks extern "C".)
+  const Fd exit_watch{static_cast<int>(::syscall(SYS_pidfd_open, pid, 0))};
   std::optional<ProcessEnd> killed_for;  // set once coba killed the group for a limit
   std::optional<Clock::time_point> give_up;
   bool exited = false;
@@ -307,10 +312,11 @@ ProcessResult run_process(const ProcessRequest& request) {
       give_up = now + kDrainGrace;
     }
 
-    int timeout = exited ? ms_until(now, *give_up) : kExitCheckMs;
-    if (!killed_for && deadline) timeout = std::min(timeout, ms_until(now, *deadline));
-    std::array<pollfd, 3> fds{};
+    int timeout = exited ? ms_until(now, *give_up) : (exit_watch.fd >= 0 ? -1 : kExitCheckMs);
+    if (!killed_for && deadline) timeout = timeout < 0 ? ms_until(now, *deadline) : std::min(timeout, ms_until(now, *deadline));
+    std::array<pollfd, 4> fds{};
     for (std::size_t i = 0; i < streams.size(); ++i) fds[i] = pollfd{streams[i].fd.fd, POLLIN, 0};  // -1: ignored
+    fds[3] = pollfd{exited ? -1 : exit_watch.fd, POLLIN, 0};
     if (::poll(fds.data(), fds.size(), timeout) < 0) {
       if (errno == EINTR) continue;
       // Only ENOMEM: coba cannot watch the limits any more, so it stops the
