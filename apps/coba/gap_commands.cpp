@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -161,12 +162,22 @@ void write_regressions(const std::vector<study::Misbehaviour>& found, const stud
   const std::filesystem::path folder = opt.regress_dir;
   // Shrunk --jobs at a time: each case reruns the method many times.
   const std::vector<study::Shrunk> shrunk = study::shrink_all(found, study_options, {opt.shrink_runs, opt.shrink_seconds});
+  // A file's stem names its cases, with its seed added where two files share a
+  // stem (a/instance.json, b/instance.json), so that no case overwrites another.
+  const auto key_of = [&](const study::Misbehaviour& m) {
+    return generated ? fmt::format("seed{}", m.instance.seed)
+                     : file_token(std::filesystem::path(m.instance.key).stem().string());
+  };
+  std::map<std::string, std::set<std::string>> files_by_name;
+  for (const study::Misbehaviour& m : found) files_by_name[file_token(m.method.name) + "-" + key_of(m)].insert(m.instance.key);
+  const auto count = [](std::size_t n, const char* one, const char* many) {
+    return io::count_of(static_cast<long long>(n), one, many);
+  };
   for (std::size_t k = 0; k < found.size(); ++k) {
     const study::Misbehaviour& m = found[k];
     const study::Shrunk& small = shrunk[k];
-    const std::string key =
-        generated ? fmt::format("seed{}", m.instance.seed) : file_token(std::filesystem::path(m.instance.key).stem().string());
-    const std::string stem = file_token(m.method.name) + "-" + key;
+    std::string stem = file_token(m.method.name) + "-" + key_of(m);
+    if (files_by_name[stem].size() > 1) stem += fmt::format("-seed{}", m.instance.seed);
     const std::string instance_path = (folder / (stem + ".json")).string();
     const std::string script_path = (folder / (stem + ".sh")).string();
     const std::string allocation_path = (folder / (stem + ".allocation.json")).string();
@@ -179,15 +190,13 @@ void write_regressions(const std::vector<study::Misbehaviour>& found, const stud
       std::filesystem::permissions(script_path, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
                                    std::filesystem::perm_options::add, ec);
     }
-    const auto count = [](std::size_t n, const char* one, const char* many) {
-      return io::count_of(static_cast<long long>(n), one, many);
-    };
-    std::cerr << fmt::format("coba gap: BUG: {} on {} {}: {}; shrunk instance ({}, {}, {}; {}{}) {}\n", m.method.name,
+    const std::string size = fmt::format(
+        "{}, {}, {}; {}", count(small.instance.tree.nodes.size(), "node", "nodes"),
+        count(small.instance.bids.size(), "bid", "bids"), count(small.instance.robots.size(), "robot", "robots"),
+        count(static_cast<std::size_t>(small.runs), "rerun", "reruns"));
+    std::cerr << fmt::format("coba gap: BUG: {} on {} {}: {}; shrunk instance ({}{}) {}\n", m.method.name,
                              generated ? "seed" : "instance", m.instance.key,
-                             m.what.empty() ? study::to_string(m.outcome) : m.what,
-                             count(small.instance.tree.nodes.size(), "node", "nodes"),
-                             count(small.instance.bids.size(), "bid", "bids"),
-                             count(small.instance.robots.size(), "robot", "robots"), count(static_cast<std::size_t>(small.runs), "rerun", "reruns"),
+                             m.what.empty() ? study::to_string(m.outcome) : m.what, size,
                              small.exhausted ? ", budget spent" : "",
                              written ? "written to " + instance_path + " (rerun: sh " + script_path + ")"
                                      : "could not be written: " + error);

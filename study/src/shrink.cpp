@@ -133,11 +133,7 @@ Shrunk shrink_instance(const model::Instance& instance, const std::function<bool
 
 bool still_misbehaves(const Misbehaviour& original, const model::Instance& candidate, const StudyOptions& options) {
   const model::IndexedInstance ix = model::index_instance(candidate);
-  RunOptions ro;
-  ro.time_limit = options.time_limit;
-  ro.external = options.external;
-  ro.seed = original.instance.seed;
-  ro.instance_key = original.instance.key;
+  const RunOptions ro = run_options(options, original.instance);
   MethodRun run = run_method(ix, original.method, ro);
   MethodRun exact;
   const MethodRun* reference = nullptr;

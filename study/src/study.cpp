@@ -37,11 +37,7 @@ InstanceWork work_on(const StudyInstance& si, const StudyOptions& options) {
   InstanceWork work;
   work.loaded = true;
   const model::IndexedInstance ix = model::index_instance(si.instance);
-  RunOptions ro;
-  ro.time_limit = options.time_limit;
-  ro.external = options.external;
-  ro.seed = si.seed;
-  ro.instance_key = si.key;
+  const RunOptions ro = run_options(options, si);
   std::vector<MethodRun> runs;
   runs.reserve(options.methods.size());
   for (const MethodSpec& m : options.methods) runs.push_back(run_method(ix, m, ro));
@@ -66,8 +62,12 @@ InstanceWork work_on(const StudyInstance& si, const StudyOptions& options) {
     row.seed = si.seed;
     row.method = m.name;
     row.run = std::move(runs[k]);
-    row.outcome = k + 1 == options.methods.size() ? exact_outcome : judge(si.instance, row.run, reference, row.detail);
-    if (k + 1 == options.methods.size()) row.detail = exact_detail;
+    if (k + 1 == options.methods.size()) {  // the exact solver, judged above
+      row.outcome = exact_outcome;
+      row.detail = exact_detail;
+    } else {
+      row.outcome = judge(si.instance, row.run, reference, row.detail);
+    }
     row.optimum = optimum;
     row.lower_bound = lower_bound;
     if (row.outcome == Outcome::Valid) {
@@ -116,6 +116,15 @@ std::string to_string(Outcome outcome) {
 bool is_misbehaviour(Outcome outcome) {
   return outcome == Outcome::Invalid || outcome == Outcome::Below || outcome == Outcome::Malformed ||
          outcome == Outcome::Crashed;
+}
+
+RunOptions run_options(const StudyOptions& options, const StudyInstance& instance) {
+  RunOptions ro;
+  ro.time_limit = options.time_limit;
+  ro.external = options.external;
+  ro.seed = instance.seed;
+  ro.instance_key = instance.key;
+  return ro;
 }
 
 bool below_reference(double cost, const MethodRun& exact) {

@@ -284,4 +284,17 @@ TEST(GapCli, JobsDoNotChangeTheStudy) {
   EXPECT_NE(read(one).find(",via-coba,valid,"), std::string::npos) << read(one);
 }
 
+TEST(GapCli, CasesOfFilesWithOneStemDoNotOverwriteEachOther) {
+  // data/examples/*/instance.json all have the stem "instance".
+  const auto dir = scratch("stems");
+  std::filesystem::remove_all(dir / "failures");
+  const CommandRun r = run("gap --instances '" + source("data/examples/*/instance.json") + "' --methods '' --regress-dir " +
+                           (dir / "failures").string() + " --method 'empty=cmd:cat >/dev/null; echo \"{\\\"awards\\\": []}\"'");
+  ASSERT_EQ(r.code, 1) << r.output;
+  std::size_t cases = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "failures")) cases += entry.path().extension() == ".json";
+  EXPECT_EQ(cases, 4u) << "one per example instance (decomposition, disaster, fig3, impossible)\n" << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "failures" / "empty-instance-seed1.json")) << r.output;
+}
+
 }  // namespace

@@ -119,6 +119,9 @@ struct StudyResult {
 /// lower bound; nullptr: judge validity alone). `detail` receives the detail.
 [[nodiscard]] Outcome judge(const model::Instance& instance, MethodRun& run, const MethodRun* reference, std::string& detail);
 
+/// How every method runs on `instance` in a study with `options`.
+[[nodiscard]] RunOptions run_options(const StudyOptions& options, const StudyInstance& instance);
+
 /// `cost` is below what the exact run proved (its optimum or lower bound).
 [[nodiscard]] bool below_reference(double cost, const MethodRun& exact);
 
