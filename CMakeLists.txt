@@ -54,6 +54,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)  # uses everything above
 endif()
 add_subdirectory(apps)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)  # layer 6 beside apps: binds every module
+endif()
 
 if(COBA_BUILD_TESTS)
   enable_testing()

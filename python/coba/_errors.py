@@ -1,0 +1,34 @@
+"""The exceptions of coba (raised by the extension with the CLI's messages)."""
+
+
+class ParseError(ValueError):
+    """A file or text that could not be read as an instance or allocation.
+
+    ``str(error)`` is the message ``coba`` prints; ``source`` names the input,
+    ``line`` is 1-based (0: none), ``pointer`` the JSON pointer ("" if none),
+    ``reason`` the message without its place.
+    """
+
+    def __init__(self, message, source="", line=0, pointer="", reason=""):
+        super().__init__(message)
+        self.source = source
+        self.line = line
+        self.pointer = pointer
+        self.reason = reason
+
+
+ParseError.__module__ = "coba"
+
+
+class InvalidInstance(ValueError):
+    """A well-formed instance that means nothing; ``problems`` lists every
+    problem (each with ``.pointer`` and ``.message``)."""
+
+    def __init__(self, problems):
+        self.problems = list(problems)
+        count = len(self.problems)
+        head = f"instance is not meaningful: {count} problem{'' if count == 1 else 's'}"
+        super().__init__("; ".join([head] + [p.describe() for p in self.problems]))
+
+
+InvalidInstance.__module__ = "coba"
