@@ -27,7 +27,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   hyperfine python3-jsonschema gnuplot-nox
   clang libclang-rt-14-dev
-  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
+  pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis python3-distributed
 )
 
 missing=()
