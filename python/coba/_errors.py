@@ -32,3 +32,13 @@ class InvalidInstance(ValueError):
 
 
 InvalidInstance.__module__ = "coba"
+
+
+class NoAllocation(Exception):
+    """Raised by a Python allocator under test (gap_study, coba.testing) to say
+    it found no allocation; ``str(error)`` is the reason ("candidate-absent",
+    "robot-conflict", "temporal", or any word of yours). Returning None says
+    the same with the reason "none"."""
+
+
+NoAllocation.__module__ = "coba"

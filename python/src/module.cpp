@@ -5,7 +5,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <cstdint>
 #include <optional>
 #include <sstream>
@@ -13,30 +15,26 @@
 #include <utility>
 #include <vector>
 
+#include "core.hpp"
 #include "coba/io/input.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/indexed.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/model/load.hpp"
 #include "coba/model/validate.hpp"
+#include "coba/model/tree_network.hpp"
+#include "coba/proofs/clearing_checker.hpp"
+#include "coba/solver/branch_and_bound.hpp"
+#include "coba/solver/certificate.hpp"
+#include "coba/solver/milp.hpp"
 #include "coba/study/method.hpp"
 #include "coba/verify/check.hpp"
 #include "coba/verify/json.hpp"
 
-namespace py = pybind11;
 using namespace coba;
+using namespace coba::python;
 
 namespace {
-
-/// An instance as Python sees it: immutable, with the problems found when it
-/// was read (the reader's and validate()'s), so validate() needs no re-read.
-/// Invariant: problems empty ⇒ bids and reserves are complete.
-struct PyInstance {
-  model::Instance instance;
-  std::vector<model::Problem> problems;
-  bool bids_from_model = false;
-  bool reserves_from_model = false;
-};
 
 /// How one run of a method ended, for solve() and allocate().
 struct PyResult {
@@ -47,50 +45,20 @@ struct PyResult {
   double lower_bound = 0.0;
   bool proven = false;
   std::string reason;
+  std::string explanation;
+  std::optional<std::string> certificate;  ///< the clearing certificate, when asked for and something was proven
   double seconds = 0.0;
 };
 
-[[noreturn]] void raise_python(const char* name, const py::object& value) {
-  const py::object type = py::module_::import("coba._errors").attr(name);
-  PyErr_SetObject(type.ptr(), value.ptr());
-  throw py::error_already_set();
-}
-
-[[noreturn]] void raise_parse_error(const io::InputError& error) {
-  const py::object type = py::module_::import("coba._errors").attr("ParseError");
-  raise_python("ParseError", type(error.describe(), error.source, error.line, error.path, error.message));
-}
-
-[[noreturn]] void raise_invalid(const PyInstance& instance) {
-  const py::object type = py::module_::import("coba._errors").attr("InvalidInstance");
-  raise_python("InvalidInstance", type(py::cast(instance.problems)));
-}
-
-py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
-std::string json_dumps(const py::object& value) { return py::str(py::module_::import("json").attr("dumps")(value)); }
-
-PyInstance instance_from_load(model::LoadResult loaded) {
-  if (!loaded.error.empty()) raise_parse_error(loaded.error);
-  return PyInstance{std::move(loaded.instance), std::move(loaded.problems), loaded.bids_from_model, loaded.reserves_from_model};
-}
-
-PyInstance instance_from_text(const std::string& text, const std::string& source) {
-  model::LoadResult loaded;
-  {
-    py::gil_scoped_release release;
-    loaded = model::load_instance_text(text, source);
-  }
-  return instance_from_load(std::move(loaded));
-}
-
-PyInstance instance_from_path(const std::string& path) {
-  model::LoadResult loaded;
-  {
-    py::gil_scoped_release release;
-    loaded = model::load_instance(path);
-  }
-  return instance_from_load(std::move(loaded));
-}
+/// What check() found (the report of `coba check`).
+struct PyTreeCheck {
+  std::string status;  ///< consistent | inconsistent | unknown
+  std::vector<std::pair<std::string, std::string>> choice;
+  std::vector<model::Refutation> refutations;
+  std::string reason;
+  model::TreeCheckStats stats;
+  std::optional<std::string> proof;  ///< the qcn-proof refutations, when asked for and inconsistent
+};
 
 model::Allocation allocation_from_read(model::AllocationRead read) {
   if (!read.ok()) raise_parse_error(read.error);
@@ -109,10 +77,6 @@ std::string allocation_json(const model::Allocation& allocation) {
   return out.str();
 }
 
-const PyInstance& usable(const PyInstance& instance) {
-  if (!instance.problems.empty()) raise_invalid(instance);
-  return instance;
-}
 
 double checked_epsilon(double epsilon) {
   if (!std::isfinite(epsilon) || epsilon < 0.0) throw py::value_error("epsilon must be a finite number >= 0");
@@ -148,6 +112,7 @@ PyResult run(const PyInstance& instance, const study::MethodSpec& spec, std::opt
     }
   } else {
     result.reason = r.reason;
+    result.explanation = r.explanation;
     if (spec.kind == study::MethodKind::Exact) {
       result.status = r.proven ? "infeasible" : "limit";
     } else {
@@ -157,87 +122,111 @@ PyResult run(const PyInstance& instance, const study::MethodSpec& spec, std::opt
   return result;
 }
 
-/// generate()'s keyword options: each a member of GenerateOptions by its name.
-struct IntField {
-  const char* name;
-  int model::GenerateOptions::*member;
-};
-struct DoubleField {
-  const char* name;
-  double model::GenerateOptions::*member;
-};
-constexpr IntField kIntFields[] = {
-    {"robots", &model::GenerateOptions::robots},           {"types", &model::GenerateOptions::types},
-    {"subnetworks", &model::GenerateOptions::subnetworks}, {"depth", &model::GenerateOptions::depth},
-    {"min_branching", &model::GenerateOptions::min_branching}, {"max_branching", &model::GenerateOptions::max_branching},
-    {"max_nodes", &model::GenerateOptions::max_nodes},
-};
-constexpr DoubleField kDoubleFields[] = {
-    {"or_share", &model::GenerateOptions::or_share},
-    {"constraint_density", &model::GenerateOptions::constraint_density},
-    {"tightness", &model::GenerateOptions::tightness},
-    {"point_constraint_share", &model::GenerateOptions::point_constraint_share},
-    {"window_share", &model::GenerateOptions::window_share},
-    {"window_slack", &model::GenerateOptions::window_slack},
-    {"acquaintance_density", &model::GenerateOptions::acquaintance_density},
-    {"bid_density", &model::GenerateOptions::bid_density},
-    {"absent_share", &model::GenerateOptions::absent_share},
-    {"indirect_share", &model::GenerateOptions::indirect_share},
-    {"inner_bid_share", &model::GenerateOptions::inner_bid_share},
-    {"reserve_share", &model::GenerateOptions::reserve_share},
-    {"reserve_markup", &model::GenerateOptions::reserve_markup},
-    {"cost_noise", &model::GenerateOptions::cost_noise},
-    {"arena", &model::GenerateOptions::arena},
-    {"horizon", &model::GenerateOptions::horizon},
-};
-
-/// Sets the option `name` from `value`; false if there is no such option.
-bool set_option(model::GenerateOptions& options, const std::string& name, const py::handle& value) {
-  for (const IntField& f : kIntFields) {
-    if (name != f.name) continue;
-    if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value)) {
-      throw py::value_error("generate(): option " + name + " must be an integer");
-    }
-    const long long v = value.cast<long long>();
-    if (v < -1000000000LL || v > 1000000000LL) throw py::value_error("generate(): option " + name + " is out of range");
-    options.*f.member = static_cast<int>(v);
-    return true;
-  }
-  for (const DoubleField& f : kDoubleFields) {
-    if (name != f.name) continue;
-    if (!(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)) || py::isinstance<py::bool_>(value)) {
-      throw py::value_error("generate(): option " + name + " must be a number");
-    }
-    const double v = value.cast<double>();
-    if (!std::isfinite(v)) throw py::value_error("generate(): option " + name + " must be finite");
-    options.*f.member = v;
-    return true;
-  }
-  return false;
-}
-
 PyInstance generate(std::uint64_t seed, const py::kwargs& kwargs) {
-  model::GenerateOptions options;
-  options.seed = seed;
-  for (const auto& [key, value] : kwargs) {
-    const std::string name = py::str(key);
-    if (!set_option(options, name, value)) throw py::value_error("generate(): unknown option " + name);
-  }
-  const std::string problem = model::check_options(options);
-  if (!problem.empty()) throw py::value_error("generate(): " + problem);
+  const model::GenerateOptions options = generate_options_from(seed, kwargs, "generate()");
   PyInstance result;
   {
-    py::gil_scoped_release release;
+    const py::gil_scoped_release release;
     result.instance = model::generate_instance(options);
   }
   return result;
 }
 
-std::vector<std::string> generate_option_names() {
-  std::vector<std::string> names;
-  for (const IntField& f : kIntFields) names.emplace_back(f.name);
-  for (const DoubleField& f : kDoubleFields) names.emplace_back(f.name);
-  return names;
+double checked_time_limit(std::optional<double> time_limit) {
+  if (!time_limit) return 0.0;
+  if (!std::isfinite(*time_limit) || *time_limit <= 0.0) throw py::value_error("time_limit must be a finite number > 0 (or None)");
+  return *time_limit;
+}
+
+PyResult solve(const PyInstance& instance, const std::string& backend, std::optional<double> time_limit,
+               std::optional<std::uint64_t> node_limit, bool certificate) {
+  usable(instance);
+  if (backend != "bb" && backend != "cbc") throw py::value_error("solve(): backend must be \"bb\" or \"cbc\", got \"" + backend + "\"");
+  if (certificate && backend == "cbc") {
+    throw py::value_error("solve(): a proof needs backend=\"bb\" (the certificate is the branch-and-bound tree)");
+  }
+  solver::ClearingOptions co;
+  co.time_limit_s = checked_time_limit(time_limit);
+  co.node_limit = node_limit.value_or(0);
+  struct Solved {
+    solver::ClearingResult clearing;
+    std::optional<std::string> certificate;
+    std::string error;
+    double seconds = 0.0;
+  };
+  const Solved solved = run_interruptible([&](const std::atomic<bool>& stop) {
+    Solved out;
+    const auto begin = std::chrono::steady_clock::now();
+    const model::IndexedInstance ix = model::index_instance(instance.instance);
+    solver::ClearingOptions limits = co;
+    limits.stop = &stop;
+    if (backend == "cbc") {
+      solver::MilpOptions mo;
+      mo.limits = limits;
+      solver::MilpResult m = solver::solve_milp(ix, mo);
+      out.error = std::move(m.error);
+      out.clearing = std::move(m.clearing);
+    } else {
+      solver::CertificateWriter writer(ix);
+      out.clearing = solver::solve_branch_and_bound(ix, limits, nullptr, certificate ? &writer : nullptr);
+      if (certificate && out.clearing.status != solver::ClearingStatus::Limit) {
+        std::ostringstream text;
+        writer.write(text, out.clearing, co.tolerance);
+        out.certificate = text.str();
+      }
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    return out;
+  });
+  if (!solved.error.empty()) throw std::runtime_error("solve(): CBC failed: " + solved.error);
+  const solver::ClearingResult& r = solved.clearing;
+  PyResult result;
+  result.method = backend == "cbc" ? "exact-cbc" : "exact";
+  result.proven = r.status != solver::ClearingStatus::Limit;
+  result.lower_bound = r.lower_bound;
+  result.seconds = solved.seconds;
+  result.explanation = r.explanation;
+  result.certificate = solved.certificate;
+  if (r.has_allocation) {
+    result.allocation = r.allocation;
+    result.cost = r.cost;
+    result.status = result.proven ? "optimal" : "feasible";
+  } else {
+    result.status = result.proven ? "infeasible" : "limit";
+    result.reason = result.proven ? solver::to_string(r.reason) : "limit";
+  }
+  return result;
+}
+
+PyTreeCheck check_instance(const PyInstance& instance, std::uint64_t choice_limit, bool proof) {
+  usable(instance);
+  if (choice_limit == 0) throw py::value_error("check(): choice_limit must be >= 1");
+  PyTreeCheck out;
+  model::TreeCheck tree;
+  std::ostringstream text;
+  {
+    const py::gil_scoped_release release;
+    const model::IndexedInstance ix = model::index_instance(instance.instance);
+    model::TreeCheckOptions options;
+    options.choice_limit = choice_limit;
+    tree = model::check_tree(ix, options, proof ? &text : nullptr);
+  }
+  out.status = temporal::to_string(tree.status);
+  out.choice = std::move(tree.choice);
+  out.refutations = std::move(tree.refutations);
+  out.reason = std::move(tree.reason);
+  out.stats = tree.stats;
+  if (proof && tree.status == temporal::SolveStatus::Inconsistent) out.proof = text.str();
+  return out;
+}
+
+proofs::ClearingCheckReport check_certificate(const PyInstance& instance, const std::string& text, const std::string& source,
+                                              double epsilon) {
+  usable(instance);
+  const double e = checked_epsilon(epsilon);
+  const py::gil_scoped_release release;
+  std::istringstream in(text);
+  return proofs::check_clearing_certificate(in, source, instance.instance, e);
 }
 
 verify::Report check(const PyInstance& instance, const model::Allocation& allocation, double epsilon) {
@@ -320,6 +309,47 @@ PYBIND11_MODULE(_coba, m) {
         return std::string("<coba.Report ") + (self.valid() ? "valid" : std::to_string(self.violations.size()) + " violations") + ">";
       });
 
+  py::class_<model::Refutation>(m, "Refutation", "A refuted choice of OR branches with a minimal core of constraints.")
+      .def_readonly("choices", &model::Refutation::choices)
+      .def_readonly("core", &model::Refutation::core)
+      .def_readonly("explanation", &model::Refutation::explanation)
+      .def("__repr__", [](const model::Refutation& r) { return "<coba.Refutation " + r.explanation + ">"; });
+
+  py::class_<PyTreeCheck>(m, "TreeCheck", "What check() found: the task tree's temporal consistency.")
+      .def_readonly("status", &PyTreeCheck::status)
+      .def_property_readonly("choice", [](const PyTreeCheck& c) {
+        py::dict d;
+        for (const auto& [o, child] : c.choice) d[py::str(o)] = child;
+        return d;
+      })
+      .def_readonly("refutations", &PyTreeCheck::refutations)
+      .def_readonly("reason", &PyTreeCheck::reason)
+      .def_readonly("proof", &PyTreeCheck::proof)
+      .def_property_readonly("stats", [](const PyTreeCheck& c) {
+        py::dict d;
+        d["choices"] = c.stats.choices;
+        d["refuted"] = c.stats.refuted;
+        d["solves"] = c.stats.solves;
+        d["seconds"] = c.stats.seconds;
+        return d;
+      })
+      .def("__bool__", [](const PyTreeCheck& c) { return c.status == "consistent"; })
+      .def("__repr__", [](const PyTreeCheck& c) { return "<coba.TreeCheck " + c.status + ">"; });
+
+  py::class_<proofs::ClearingCheckReport>(m, "CertificateReport", "What the independent checker found in a certificate.")
+      .def_readonly("readable", &proofs::ClearingCheckReport::readable)
+      .def_readonly("error", &proofs::ClearingCheckReport::error)
+      .def_readonly("valid", &proofs::ClearingCheckReport::valid)
+      .def_readonly("claim", &proofs::ClearingCheckReport::claim)
+      .def_readonly("cost", &proofs::ClearingCheckReport::cost)
+      .def_readonly("failure", &proofs::ClearingCheckReport::failure)
+      .def_readonly("failure_line", &proofs::ClearingCheckReport::failure_line)
+      .def_readonly("nodes", &proofs::ClearingCheckReport::nodes)
+      .def("__bool__", [](const proofs::ClearingCheckReport& r) { return r.valid; })
+      .def("__repr__", [](const proofs::ClearingCheckReport& r) {
+        return std::string("<coba.CertificateReport ") + (r.valid ? "valid " + r.claim : "invalid: " + r.failure + r.error) + ">";
+      });
+
   py::class_<PyResult>(m, "Result", "How a run of solve() or allocate() ended.")
       .def_readonly("method", &PyResult::method)
       .def_readonly("status", &PyResult::status)
@@ -328,6 +358,8 @@ PYBIND11_MODULE(_coba, m) {
       .def_readonly("lower_bound", &PyResult::lower_bound)
       .def_readonly("proven", &PyResult::proven)
       .def_readonly("reason", &PyResult::reason)
+      .def_readonly("explanation", &PyResult::explanation)
+      .def_readonly("certificate", &PyResult::certificate)
       .def_readonly("seconds", &PyResult::seconds)
       .def("__repr__", [](const PyResult& self) {
         return "<coba.Result " + self.method + " " + self.status +
@@ -336,10 +368,15 @@ PYBIND11_MODULE(_coba, m) {
 
   m.def("verify", &check, py::arg("instance"), py::arg("allocation"), py::arg("epsilon") = verify::CheckOptions{}.epsilon,
         "Checks the allocation against the instance, every rule.");
-  m.def("solve", [](const PyInstance& instance, std::optional<double> time_limit) {
-          return run(instance, study::exact_method(), time_limit);
-        }, py::arg("instance"), py::arg("time_limit") = py::none(),
-        "The exact branch-and-bound: status optimal | feasible | infeasible | limit.");
+  m.def("solve", &solve, py::arg("instance"), py::arg("backend") = "bb", py::arg("time_limit") = py::none(),
+        py::arg("node_limit") = py::none(), py::arg("certificate") = false,
+        "The exact solver: status optimal | feasible | infeasible | limit; certificate=True keeps the proof (bb only).");
+  m.def("check", &check_instance, py::arg("instance"), py::arg("choice_limit") = model::TreeCheckOptions{}.choice_limit,
+        py::arg("proof") = false, "The task tree's temporal check (`coba check`): consistent | inconsistent | unknown.");
+  m.def("check_certificate", &check_certificate, py::arg("instance"), py::arg("text"), py::arg("source") = "<certificate>",
+        py::arg("epsilon") = verify::CheckOptions{}.epsilon,
+        "The independent checker of proofs/ on a clearing certificate (`coba proof check`).");
+  register_study(m);
   m.def("allocate", [](const PyInstance& instance, const std::string& method) {
           const std::optional<study::MethodSpec> spec = study::parse_builtin_method(method);
           if (!spec || spec->kind != study::MethodKind::Heuristic) {

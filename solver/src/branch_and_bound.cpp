@@ -30,7 +30,7 @@ class Search {
 
   ClearingResult run() {
     const auto begin = std::chrono::steady_clock::now();
-    deadline_ = temporal::Deadline::after(opt_.time_limit_s, begin);
+    deadline_ = temporal::Deadline::after(opt_.time_limit_s, begin).or_when(opt_.stop);
     open_ = {ix_.root};
     stats_.root_bound = bound();
     stats_.nodes = 1;

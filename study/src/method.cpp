@@ -47,6 +47,7 @@ MethodRun run_exact(const model::IndexedInstance& ix, const RunOptions& options)
   }
   solver::ClearingOptions co;
   co.time_limit_s = options.time_limit;
+  co.stop = options.stop;
   solver::BranchAndBoundStats s;
   solver::ClearingResult r = solver::solve_branch_and_bound(*target, co, &s);
   run.end = r.has_allocation ? RunEnd::Allocated : RunEnd::NoAllocation;
@@ -69,15 +70,38 @@ MethodRun run_exact(const model::IndexedInstance& ix, const RunOptions& options)
   return run;
 }
 
+MethodRun run_callback(const model::Instance& instance, const MethodSpec& spec, const RunOptions& options) {
+  CallbackRun r = spec.allocator(instance, options);
+  MethodRun run;
+  run.end = r.end;
+  run.reason = std::move(r.reason);
+  run.explanation = std::move(r.explanation);
+  if (run.end == RunEnd::Allocated) {
+    run.allocation = std::move(r.allocation);
+    run.cost = model::kInfinity;  // what its winners' bids cost: the study's to compute (judge)
+    for (const model::Award& a : run.allocation.awards) run.uses_indirect |= a.winner == model::WinnerKind::Indirect;
+  }
+  return run;
+}
+
 }  // namespace
 
-MethodSpec exact_method() { return {"exact", MethodKind::Exact, std::nullopt, {}}; }
+MethodSpec exact_method() { return {"exact", MethodKind::Exact, std::nullopt, {}, {}}; }
 
 std::optional<MethodSpec> parse_builtin_method(std::string_view text) {
   if (text == "exact") return exact_method();
   heuristic::Method m{};
   if (!heuristic::parse_method(std::string(text), m)) return std::nullopt;
-  return MethodSpec{heuristic::to_string(m), MethodKind::Heuristic, m, {}};
+  return MethodSpec{heuristic::to_string(m), MethodKind::Heuristic, m, {}, {}};
+}
+
+/// Why `name` cannot name a user's method ("" if it can).
+std::string user_method_name_error(std::string_view name) {
+  if (name.empty() || !std::all_of(name.begin(), name.end(), is_name_char)) {
+    return fmt::format("expected a method name of letters, digits, '_', '.', '-', got \"{}\"", name);
+  }
+  if (parse_builtin_method(name)) return fmt::format("\"{}\" is a built-in method; give your allocator another name", name);
+  return {};
 }
 
 ExternalParse parse_external_method(std::string_view text) {
@@ -89,14 +113,8 @@ ExternalParse parse_external_method(std::string_view text) {
   }
   const std::string_view name = text.substr(0, eq);
   std::string_view rest = text.substr(eq + 1);
-  if (name.empty() || !std::all_of(name.begin(), name.end(), is_name_char)) {
-    out.error = fmt::format("expected a method name of letters, digits, '_', '.', '-' before '=', got \"{}\"", name);
-    return out;
-  }
-  if (parse_builtin_method(name)) {
-    out.error = fmt::format("\"{}\" is a built-in method; give your allocator another name", name);
-    return out;
-  }
+  out.error = user_method_name_error(name);
+  if (!out.ok()) return out;
   constexpr std::string_view kCmd = "cmd:";
   if (!rest.starts_with(kCmd)) {
     out.error = fmt::format("expected cmd:COMMAND after \"{}=\", got \"{}\"", name, rest);
@@ -107,8 +125,26 @@ ExternalParse parse_external_method(std::string_view text) {
     out.error = fmt::format("{}: the command is empty", name);
     return out;
   }
-  out.spec = {std::string(name), MethodKind::External, std::nullopt, std::string(rest)};
+  out.spec = {std::string(name), MethodKind::External, std::nullopt, std::string(rest), {}};
   return out;
+}
+
+CallbackMethod callback_method(std::string_view name, Allocator allocator) {
+  CallbackMethod out;
+  out.error = user_method_name_error(name);
+  if (out.ok() && !allocator) out.error = fmt::format("{}: no allocator function", name);
+  if (out.ok()) out.spec = {std::string(name), MethodKind::Callback, std::nullopt, {}, std::move(allocator)};
+  return out;
+}
+
+std::string to_string(MethodKind kind) {
+  switch (kind) {
+    case MethodKind::Heuristic: return "heuristic";
+    case MethodKind::Exact: return "exact";
+    case MethodKind::External: return "external";
+    case MethodKind::Callback: return "callback";
+  }
+  return "?";
 }
 
 std::string to_string(RunEnd end) {
@@ -132,6 +168,10 @@ MethodRun run_method(const model::IndexedInstance& ix, const MethodSpec& spec, c
     case MethodKind::External:
       run = options.direct_only ? run_external(without_indirect_bids(*ix.source), spec, options)
                                 : run_external(*ix.source, spec, options);
+      break;
+    case MethodKind::Callback:
+      run = options.direct_only ? run_callback(without_indirect_bids(*ix.source), spec, options)
+                                : run_callback(*ix.source, spec, options);
       break;
   }
   if (!run.allocated()) run.cost = model::kInfinity;

@@ -124,6 +124,7 @@ RunOptions run_options(const StudyOptions& options, const StudyInstance& instanc
   ro.external = options.external;
   ro.seed = instance.seed;
   ro.instance_key = instance.key;
+  ro.stop = options.stop;
   return ro;
 }
 
@@ -173,16 +174,20 @@ StudyResult run_study(std::size_t count, const InstanceSource& source, const Stu
   std::vector<InstanceWork> done(count);
   std::size_t finished = 0;
   detail::parallel_for(
-      count, options.jobs, [&](std::size_t k) { done[k] = work_on_source(source, k, options); },
+      count, options.jobs,
+      [&](std::size_t k) {
+        if (options.stop == nullptr || !options.stop->load()) done[k] = work_on_source(source, k, options);
+      },
       [&](std::size_t) {
         ++finished;
         if (options.progress) options.progress(finished, count);
       });
 
   StudyResult result;
+  result.stopped = options.stop != nullptr && options.stop->load();
   for (InstanceWork& w : done) {
     if (!w.loaded) {
-      result.unreadable.push_back(std::move(w.unreadable));
+      if (!w.unreadable.empty()) result.unreadable.push_back(std::move(w.unreadable));  // empty: not started (stopped)
       continue;
     }
     ++result.instances;

@@ -136,7 +136,7 @@ class Search {
 
   /// Looks at the clock every 256 nodes only.
   [[nodiscard]] bool past_deadline() const {
-    if (opt_.deadline.none() || (stats_.nodes & 255U) != 0) return false;
+    if (opt_.deadline.never() || (stats_.nodes & 255U) != 0) return false;
     return opt_.deadline.passed();
   }
 

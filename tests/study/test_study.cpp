@@ -30,7 +30,7 @@ std::filesystem::path scratch() {
   return dir;
 }
 
-MethodSpec external(const std::string& command) { return {"mine", MethodKind::External, std::nullopt, command}; }
+MethodSpec external(const std::string& command) { return {"mine", MethodKind::External, std::nullopt, command, {}}; }
 
 MethodSpec builtin(const std::string& name) { return *coba::study::parse_builtin_method(name); }
 
@@ -219,7 +219,7 @@ TEST(Study, TheSameRowsWhateverTheJobs) {
   // outcomes and costs are the built-in greedy's.
   const std::string coba_exe = coba::study::shell_quote(COBA_EXE);
   const MethodSpec ext{"greedy-cmd", MethodKind::External, std::nullopt,
-                       coba_exe + " allocate {instance} --method greedy -o {output} > /dev/null"};
+                       coba_exe + " allocate {instance} --method greedy -o {output} > /dev/null", {}};
   std::size_t progress_calls = 0, last_done = 0;
   coba::study::StudyOptions one = options_with({builtin("coba"), builtin("greedy"), ext}, 1);
   one.progress = [&](std::size_t done, std::size_t total) {
@@ -295,7 +295,7 @@ TEST(Study, AnExternalMisbehaviourIsFoundAndShrunk) {
   // An allocation with no awards is invalid on every instance; a crash is a crash everywhere.
   coba::study::StudyOptions so =
       options_with({external("cat > /dev/null; echo '{\"awards\": []}'"),
-                    MethodSpec{"crasher", MethodKind::External, std::nullopt, "kill -SEGV $$"}},
+                    MethodSpec{"crasher", MethodKind::External, std::nullopt, "kill -SEGV $$", {}}},
                    2);
   const coba::study::StudyResult r = coba::study::run_study(2, generated(11), so);
   ASSERT_EQ(r.misbehaviours.size(), 4u);

@@ -3,6 +3,7 @@
 // total cost, or prove that no allocation exists.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -40,6 +41,10 @@ struct ClearingOptions {
   double time_limit_s = 0.0;
   std::uint64_t node_limit = 0;
   double tolerance = 1e-6;  ///< costs within it are equal
+  /// The branch-and-bound stops, as at its time limit, once *stop is true (a
+  /// caller's interrupt); it must outlive the call. nullptr: none. CBC does
+  /// not watch it.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Invariants: Optimal ⇒ has_allocation, cost == lower_bound (within

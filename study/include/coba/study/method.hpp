@@ -1,11 +1,14 @@
 // A method of the gap study (docs/gap-study.md): a heuristic of heuristic/,
-// the exact branch-and-bound of solver/, or a user's allocator run as a
-// command (docs/external-allocators.md). run_method() runs any of them the
+// the exact branch-and-bound of solver/, a user's allocator run as a
+// command (docs/external-allocators.md), or one called in-process (a
+// function: a Python callable, docs/python.md). run_method() runs any of them the
 // same way and says how the run ended; judging the allocation (verify/,
 // the optimum) is the study's (study.hpp).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,18 +19,51 @@
 
 namespace coba::study {
 
-enum class MethodKind { Heuristic, Exact, External };
+enum class MethodKind { Heuristic, Exact, External, Callback };
+
+struct RunOptions;
+enum class RunEnd;
+
+/// What an in-process allocator returned. Invariants: end is Allocated
+/// (allocation set), NoAllocation (reason names why), Malformed (what it
+/// returned is no allocation) or Crashed (it failed); explanation says more.
+struct CallbackRun {
+  RunEnd end{};
+  model::Allocation allocation;
+  std::string reason = "none";
+  std::string explanation;
+};
+
+/// An in-process allocator, called on the instance (without its indirect
+/// bids when RunOptions::direct_only). Called from several threads at once
+/// when a study has jobs > 1. It reports its own misbehaviour in the
+/// CallbackRun; an exception it throws is not a misbehaviour but ends the
+/// study (run_study rethrows it: an interrupt, say).
+using Allocator = std::function<CallbackRun(const model::Instance& instance, const RunOptions& options)>;
 
 /// Invariants: name non-empty, one token of [A-Za-z0-9_.-];
 /// kind == Heuristic ⇔ heuristic set (and name == to_string(*heuristic));
 /// kind == Exact ⇔ name == "exact"; kind == External ⇔ command non-empty
-/// (a /bin/sh command line with the placeholders {instance} and {output}).
+/// (a /bin/sh command line with the placeholders {instance} and {output});
+/// kind == Callback ⇔ allocator set.
 struct MethodSpec {
   std::string name;
   MethodKind kind = MethodKind::Exact;
   std::optional<heuristic::Method> heuristic;
   std::string command;
+  Allocator allocator;
 };
+
+[[nodiscard]] std::string to_string(MethodKind kind);
+
+/// The method `name` calling `allocator` in-process; the reason in `error`
+/// if the name is no method name (or names a built-in one).
+struct CallbackMethod {
+  MethodSpec spec;
+  std::string error;
+  [[nodiscard]] bool ok() const { return error.empty(); }
+};
+[[nodiscard]] CallbackMethod callback_method(std::string_view name, Allocator allocator);
 
 /// The exact solver, the study's reference.
 [[nodiscard]] MethodSpec exact_method();
@@ -58,10 +94,13 @@ struct RunOptions {
   ExternalLimits external;
   std::uint64_t seed = 0;    ///< COBA_SEED of an external run
   std::string instance_key;  ///< COBA_INSTANCE of an external run
+  /// The exact solver stops, as at its time limit, once *stop is true (an
+  /// interrupt); it outlives the run. nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
 };
 
-/// How a run ended. Only external commands end otherwise than Allocated or
-/// NoAllocation.
+/// How a run ended. Only external commands and callbacks end otherwise than
+/// Allocated or NoAllocation.
 enum class RunEnd {
   Allocated,     ///< an allocation came back (not yet verified)
   NoAllocation,  ///< the method found none: `reason` says why

@@ -6,6 +6,7 @@
 // row for row, whatever `jobs` is (only the seconds differ).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -87,6 +88,10 @@ struct StudyOptions {
   double time_limit = 0.0;   ///< the exact solver's, per instance (0: none)
   ExternalLimits external;   ///< per run of an external command
   int jobs = 1;
+  /// Once *stop is true no instance is started and the exact solver stops as
+  /// at its limit; the result is partial (StudyResult::stopped). It outlives
+  /// the study. nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
   /// Called with the number of instances done, from the thread that finished
   /// the last one (calls are serialised).
   std::function<void(std::size_t done, std::size_t total)> progress;
@@ -110,6 +115,9 @@ struct StudyResult {
   int exact_optimal = 0;  ///< with a proven optimum
   int exact_unallocatable = 0;
   int exact_limit = 0;    ///< the exact solver stopped at the limit
+  /// StudyOptions::stop ended the study early: rows are partial, and those of
+  /// instances in flight may hold exact runs stopped before their limit.
+  bool stopped = false;
 };
 
 [[nodiscard]] StudyResult run_study(std::size_t count, const InstanceSource& source, const StudyOptions& options);

@@ -6,8 +6,13 @@
 // struct), +∞, anything past the clock's range; and, so that a bad value can
 // never mean "stop at once", NaN and negative limits too (callers that can
 // report a status reject those before they get here).
+//
+// A deadline may also watch a stop flag (or_when): once the flag is set it has
+// passed, whatever the clock says, so a caller's interrupt (Ctrl-C in Python)
+// ends every search that checks its deadline, through the same checks.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -37,21 +42,39 @@ class Deadline {
     return d;
   }
 
+  /// The same point in time, also passed once `*stop` is true. The flag must
+  /// outlive every copy of the deadline; nullptr: no flag.
+  [[nodiscard]] Deadline or_when(const std::atomic<bool>* stop) const {
+    Deadline d = *this;
+    d.stop_ = stop;
+    return d;
+  }
+
+  /// No point in time (a stop flag may still end the search).
   [[nodiscard]] bool none() const { return at_ == Clock::time_point::max(); }
-  [[nodiscard]] bool passed(Clock::time_point now = Clock::now()) const { return !none() && now >= at_; }
-  /// Seconds until the deadline: +∞ if none, 0 once passed.
+  /// Neither a point in time nor a stop flag: passed() is always false.
+  [[nodiscard]] bool never() const { return none() && stop_ == nullptr; }
+  [[nodiscard]] bool stopped() const { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); }
+  [[nodiscard]] bool passed(Clock::time_point now = Clock::now()) const { return stopped() || (!none() && now >= at_); }
+  /// Seconds until the point in time: +∞ if none, 0 once passed or stopped.
   [[nodiscard]] double seconds_left(Clock::time_point now = Clock::now()) const {
+    if (stopped()) return 0.0;
     if (none()) return std::numeric_limits<double>::infinity();
     return now >= at_ ? 0.0 : std::chrono::duration<double>(at_ - now).count();
   }
   /// time_point::max() if none.
   [[nodiscard]] Clock::time_point at() const { return at_; }
 
-  /// The earlier of two deadlines.
-  [[nodiscard]] static Deadline earlier(Deadline a, Deadline b) { return a.at_ <= b.at_ ? a : b; }
+  /// The earlier of two deadlines (watching the stop flag of either).
+  [[nodiscard]] static Deadline earlier(Deadline a, Deadline b) {
+    Deadline d = a.at_ <= b.at_ ? a : b;
+    if (d.stop_ == nullptr) d.stop_ = a.stop_ != nullptr ? a.stop_ : b.stop_;
+    return d;
+  }
 
  private:
   Clock::time_point at_ = Clock::time_point::max();
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace coba::temporal

@@ -1,0 +1,409 @@
+// coba.gap_study (docs/python.md "Gap studies"): the engine of `coba gap`
+// (study/) called from Python, its methods the built-in ones, a user's
+// command, or a Python callable. The study runs off the Python thread
+// (run_interruptible) so that Ctrl-C ends it; a callable is called with the
+// GIL taken, so `jobs` > 1 runs the C++ methods in parallel and the
+// callables one at a time.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core.hpp"
+#include "coba/io/number.hpp"
+#include "coba/model/json_io.hpp"
+#include "coba/study/report.hpp"
+#include "coba/study/shrink.hpp"
+#include "coba/study/study.hpp"
+
+namespace coba::python {
+namespace {
+
+/// A study's result as Python holds it. Invariants: summaries ==
+/// study::summarise(result.rows, methods); shrunk empty or one per
+/// misbehaviour.
+struct PyGapStudy {
+  std::vector<study::MethodSpec> methods;
+  study::StudyResult result;
+  std::vector<study::MethodSummary> summaries;
+  std::vector<study::Shrunk> shrunk;
+};
+
+/// One misbehaviour as Python sees it (study::Misbehaviour with its shrunk instance).
+struct PyMisbehaviour {
+  std::string key;
+  std::uint64_t seed = 0;
+  std::string method;
+  std::string outcome;
+  std::string what;
+  PyInstance instance;
+  std::optional<PyInstance> shrunk;
+};
+
+std::string describe_exception(const py::error_already_set& error) {
+  const py::object type = error.type();
+  const std::string name = type ? py::str(type.attr("__name__")).cast<std::string>() : "exception";
+  const std::string text = error.value() ? py::str(error.value()).cast<std::string>() : "";
+  return text.empty() ? "raised " + name : "raised " + name + ": " + text;
+}
+
+/// A Python callable as a study::Allocator. The callable is held by a
+/// shared_ptr whose deleter takes the GIL: a copy of the method may die on
+/// any of the study's threads.
+study::Allocator python_allocator(py::object function) {
+  const std::shared_ptr<py::object> held(new py::object(std::move(function)), [](py::object* p) {
+    const py::gil_scoped_acquire gil;
+    delete p;
+  });
+  return [held](const model::Instance& instance, const study::RunOptions&) {
+    const py::gil_scoped_acquire gil;
+    study::CallbackRun out;
+    try {
+      const py::object value = (*held)(PyInstance{instance, {}, false, false});
+      if (value.is_none()) {
+        out.end = study::RunEnd::NoAllocation;
+        out.explanation = "returned None";
+      } else if (py::isinstance<model::Allocation>(value)) {
+        out.end = study::RunEnd::Allocated;
+        out.allocation = value.cast<model::Allocation>();
+      } else if (py::isinstance<py::dict>(value)) {
+        model::AllocationRead read = model::parse_allocation(json_dumps(value), "the returned dict");
+        if (read.ok()) {
+          out.end = study::RunEnd::Allocated;
+          out.allocation = std::move(read.allocation);
+        } else {
+          out.end = study::RunEnd::Malformed;
+          out.explanation = read.error.describe();
+        }
+      } else {
+        out.end = study::RunEnd::Malformed;
+        out.explanation = "returned " + py::str(py::type::of(value).attr("__name__")).cast<std::string>() +
+                          ", expected a coba.Allocation, an allocation dict or None";
+      }
+    } catch (py::error_already_set& error) {
+      // An interrupt or an exit is the caller's, not the method's: it ends the study.
+      if (error.matches(PyExc_KeyboardInterrupt) || error.matches(PyExc_SystemExit) || error.matches(PyExc_MemoryError)) throw;
+      if (error.matches(py::module_::import("coba._errors").attr("NoAllocation"))) {
+        out.end = study::RunEnd::NoAllocation;
+        const std::string reason = py::str(error.value());
+        out.reason = reason.empty() ? "none" : reason;
+      } else {
+        out.end = study::RunEnd::Crashed;
+        out.explanation = describe_exception(error);
+      }
+    }
+    return out;
+  };
+}
+
+study::MethodSpec builtin_or_throw(const std::string& name) {
+  const std::optional<study::MethodSpec> spec = study::parse_builtin_method(name);
+  if (!spec || spec->kind != study::MethodKind::Heuristic) {
+    throw py::value_error("gap_study(): unknown method " + name + " (coba, greedy, traderbots, cobos, NAME=cmd:COMMAND, or a callable in a dict)");
+  }
+  return *spec;
+}
+
+study::MethodSpec method_from_string(const std::string& text) {
+  if (text.find('=') == std::string::npos) return builtin_or_throw(text);
+  const study::ExternalParse parsed = study::parse_external_method(text);
+  if (!parsed.ok()) throw py::value_error("gap_study(): " + parsed.error);
+  return parsed.spec;
+}
+
+/// `methods`: a list of names ("coba", "NAME=cmd:COMMAND"), or a dict of
+/// name → a callable, "cmd:COMMAND", or None (the built-in of that name).
+/// The exact solver is appended.
+std::vector<study::MethodSpec> parse_methods(const py::object& methods) {
+  std::vector<study::MethodSpec> out;
+  if (py::isinstance<py::dict>(methods)) {
+    for (const auto& [key, value] : methods.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(key)) throw py::type_error("gap_study(): method names must be strings");
+      const std::string name = py::str(key);
+      if (value.is_none()) {
+        out.push_back(builtin_or_throw(name));
+      } else if (py::isinstance<py::str>(value)) {
+        out.push_back(method_from_string(name + "=" + value.cast<std::string>()));
+      } else if (PyCallable_Check(value.ptr()) != 0) {
+        study::CallbackMethod made = study::callback_method(name, python_allocator(py::reinterpret_borrow<py::object>(value)));
+        if (!made.ok()) throw py::value_error("gap_study(): " + made.error);
+        out.push_back(std::move(made.spec));
+      } else {
+        throw py::type_error("gap_study(): method " + name + ": expected a callable, \"cmd:COMMAND\" or None");
+      }
+    }
+  } else if (py::isinstance<py::str>(methods)) {
+    throw py::type_error("gap_study(): methods must be a list of names or a dict, not a string");
+  } else {
+    for (const py::handle item : methods) {
+      if (!py::isinstance<py::str>(item)) throw py::type_error("gap_study(): a list of methods holds names; give callables in a dict");
+      out.push_back(method_from_string(item.cast<std::string>()));
+    }
+  }
+  if (out.empty()) throw py::value_error("gap_study(): no method given");
+  std::set<std::string> names;
+  for (const study::MethodSpec& m : out) {
+    if (!names.insert(m.name).second) throw py::value_error("gap_study(): method " + m.name + " is given twice");
+  }
+  out.push_back(study::exact_method());
+  return out;
+}
+
+double checked_limit(const char* name, double value) {
+  if (!std::isfinite(value) || value < 0.0) throw py::value_error(std::string("gap_study(): ") + name + " must be a finite number >= 0");
+  return value;
+}
+
+/// The instances of a study: generated from seed + k, or the user's.
+struct Sources {
+  std::optional<model::GenerateOptions> generate;
+  std::vector<std::string> files;                  ///< with generate unset: by path ...
+  std::vector<std::optional<PyInstance>> objects;  ///< ... or given as coba.Instance (same index)
+  std::uint64_t seed = 0;
+  std::size_t first = 0, last = 0;  ///< instances [first, last) of the study
+};
+
+study::InstanceSource source_of(const Sources& s) {
+  return [&s](std::size_t k) {
+    const std::size_t index = s.first + k;
+    const std::uint64_t seed = s.seed + static_cast<std::uint64_t>(index);
+    study::InstanceLoad load;
+    if (s.generate) {
+      model::GenerateOptions g = *s.generate;
+      g.seed = seed;
+      load.instance = study::StudyInstance{std::to_string(seed), seed, model::generate_instance(g)};
+    } else if (s.objects[index]) {
+      load.instance = study::StudyInstance{s.files[index], seed, s.objects[index]->instance};
+    } else {
+      model::LoadResult loaded = model::load_instance(s.files[index]);
+      if (!loaded.error.message.empty()) {
+        load.error = loaded.error.describe();
+      } else if (!loaded.problems.empty()) {
+        load.error = s.files[index] + ": not a meaningful instance: " + loaded.problems.front().describe();
+      } else {
+        load.instance = study::StudyInstance{s.files[index], seed, std::move(loaded.instance)};
+      }
+    }
+    return load;
+  };
+}
+
+PyGapStudy gap_study(std::size_t count, std::uint64_t seed, const py::object& methods, const py::object& instances,
+                     const py::dict& options, double time_limit, double method_time_limit, const std::string& method_memory,
+                     int jobs, bool shrink, int shrink_runs, double shrink_seconds, std::optional<std::size_t> first,
+                     std::optional<std::size_t> last) {
+  PyGapStudy out;
+  out.methods = parse_methods(methods);
+  study::StudyOptions so;
+  so.methods = out.methods;
+  so.time_limit = checked_limit("time_limit", time_limit);
+  so.external.wall_seconds = checked_limit("method_time_limit", method_time_limit);
+  if (!method_memory.empty()) {
+    const std::optional<std::uint64_t> bytes = io::parse_byte_size(method_memory);
+    if (!bytes) throw py::value_error("gap_study(): method_memory: expected a size in bytes with an optional K, M or G (512M), got " + method_memory);
+    so.external.memory_bytes = *bytes;
+  }
+  if (jobs < 1 || jobs > 256) throw py::value_error("gap_study(): jobs must be in 1..256");
+  so.jobs = jobs;
+  if (shrink_runs < 1 || shrink_runs > 1000000) throw py::value_error("gap_study(): shrink_runs must be in 1..1000000");
+  checked_limit("shrink_seconds", shrink_seconds);
+
+  Sources sources;
+  sources.seed = seed;
+  std::size_t total = count;
+  if (instances.is_none()) {
+    sources.generate = generate_options_from(seed, options, "gap_study()");
+  } else {
+    if (!options.empty()) throw py::value_error("gap_study(): generator options are for generated instances; with instances= the instances are given");
+    for (const py::handle item : instances) {
+      if (py::isinstance<PyInstance>(item)) {
+        const PyInstance& given = usable(item.cast<const PyInstance&>());
+        sources.files.push_back(given.instance.name.empty() ? "instance" + std::to_string(sources.files.size())
+                                                             : given.instance.name + "#" + std::to_string(sources.files.size()));
+        sources.objects.emplace_back(given);
+      } else {
+        sources.files.push_back(py::str(py::module_::import("os").attr("fspath")(item)));
+        sources.objects.emplace_back();
+      }
+    }
+    total = sources.files.size();
+  }
+  if (total == 0 || total > static_cast<std::size_t>(study::kMaxStudyInstances)) {
+    throw py::value_error("gap_study(): between 1 and " + std::to_string(study::kMaxStudyInstances) + " instances");
+  }
+  sources.first = first.value_or(0);
+  sources.last = last.value_or(total);
+  if (sources.first > sources.last || sources.last > total) throw py::value_error("gap_study(): first/last outside the study's instances");
+
+  const study::InstanceSource source = source_of(sources);
+  out.result = run_interruptible([&](const std::atomic<bool>& stop) {
+    study::StudyOptions run = so;
+    run.stop = &stop;
+    return study::run_study(sources.last - sources.first, source, run);
+  });
+  if (shrink && !out.result.misbehaviours.empty()) {
+    out.shrunk = run_interruptible([&](const std::atomic<bool>& stop) {
+      study::StudyOptions run = so;
+      run.stop = &stop;
+      return study::shrink_all(out.result.misbehaviours, run, {shrink_runs, shrink_seconds});
+    });
+  }
+  out.summaries = study::summarise(out.result.rows, out.methods);
+  // The Python callables die with the GIL held (the study's copies are gone).
+  return out;
+}
+
+template <class Write>
+std::string text_of(const Write& write) {
+  std::ostringstream out;
+  write(out);
+  return out.str();
+}
+
+std::optional<double> costed(const study::StudyRow& r) {
+  const bool has = r.outcome == study::Outcome::Valid || r.outcome == study::Outcome::Below ||
+                   (r.outcome == study::Outcome::Invalid && std::isfinite(r.run.cost));
+  return has ? std::optional<double>(r.run.cost) : std::nullopt;
+}
+
+py::dict row_dict(const study::StudyRow& r) {
+  py::dict d;
+  d["instance"] = r.instance;
+  d["seed"] = r.seed;
+  d["method"] = r.method;
+  d["outcome"] = study::to_string(r.outcome);
+  d["cost"] = costed(r);
+  d["optimum"] = r.optimum;
+  d["lower_bound"] = r.lower_bound;
+  d["gap"] = r.gap;
+  d["gap_at_most"] = r.gap_at_most;
+  d["tie"] = r.tie;
+  d["reason"] = r.outcome == study::Outcome::NoAllocation ? py::object(py::str(r.run.reason)) : py::object(py::none());
+  d["uses_indirect"] = r.run.uses_indirect;
+  d["rescued_by_indirect"] = r.rescued;
+  d["detail"] = r.detail;
+  d["seconds"] = r.run.seconds;
+  return d;
+}
+
+}  // namespace
+
+void register_study(py::module_& m) {
+  py::class_<study::StudyRow>(m, "GapRow", "One method on one instance of a gap study (a row of `coba gap --csv`).")
+      .def_readonly("instance", &study::StudyRow::instance)
+      .def_readonly("seed", &study::StudyRow::seed)
+      .def_readonly("method", &study::StudyRow::method)
+      .def_property_readonly("outcome", [](const study::StudyRow& r) { return study::to_string(r.outcome); })
+      .def_property_readonly("cost", &costed)
+      .def_readonly("optimum", &study::StudyRow::optimum)
+      .def_readonly("lower_bound", &study::StudyRow::lower_bound)
+      .def_readonly("gap", &study::StudyRow::gap)
+      .def_readonly("gap_at_most", &study::StudyRow::gap_at_most)
+      .def_readonly("tie", &study::StudyRow::tie)
+      .def_property_readonly("reason", [](const study::StudyRow& r) {
+        return r.outcome == study::Outcome::NoAllocation ? std::optional<std::string>(r.run.reason) : std::nullopt;
+      })
+      .def_property_readonly("uses_indirect", [](const study::StudyRow& r) { return r.run.uses_indirect; })
+      .def_readonly("rescued_by_indirect", &study::StudyRow::rescued)
+      .def_readonly("detail", &study::StudyRow::detail)
+      .def_property_readonly("seconds", [](const study::StudyRow& r) { return r.run.seconds; })
+      .def_property_readonly("allocation", [](const study::StudyRow& r) {
+        return r.run.allocated() ? std::optional<model::Allocation>(r.run.allocation) : std::nullopt;
+      })
+      .def("to_dict", &row_dict)
+      .def("__repr__", [](const study::StudyRow& r) {
+        return "<coba.GapRow " + r.instance + " " + r.method + " " + study::to_string(r.outcome) + ">";
+      });
+
+  py::class_<study::MethodSummary>(m, "GapSummary", "One method's figures over a gap study (a line of the table).")
+      .def_readonly("method", &study::MethodSummary::method)
+      .def_readonly("instances", &study::MethodSummary::instances)
+      .def_readonly("with_optimum", &study::MethodSummary::with_optimum)
+      .def_readonly("allocated_with_optimum", &study::MethodSummary::allocated_with_optimum)
+      .def_readonly("ties", &study::MethodSummary::ties)
+      .def_readonly("gaps", &study::MethodSummary::gaps)
+      .def_readonly("gaps_at_most", &study::MethodSummary::gaps_at_most)
+      .def_readonly("seconds", &study::MethodSummary::seconds)
+      .def_readonly("valid", &study::MethodSummary::valid)
+      .def_readonly("candidate_absent", &study::MethodSummary::candidate_absent)
+      .def_readonly("robot_conflict", &study::MethodSummary::robot_conflict)
+      .def_readonly("temporal", &study::MethodSummary::temporal)
+      .def_readonly("limit", &study::MethodSummary::limit)
+      .def_readonly("other_reason", &study::MethodSummary::other_reason)
+      .def_readonly("invalid", &study::MethodSummary::invalid)
+      .def_readonly("below", &study::MethodSummary::below)
+      .def_readonly("malformed", &study::MethodSummary::malformed)
+      .def_readonly("crashed", &study::MethodSummary::crashed)
+      .def_readonly("timed_out", &study::MethodSummary::timed_out)
+      .def_readonly("out_of_memory", &study::MethodSummary::out_of_memory)
+      .def_readonly("rescued", &study::MethodSummary::rescued)
+      .def("gap_quantile", [](const study::MethodSummary& s, double q) {
+             if (!(q >= 0.0 && q <= 1.0)) throw py::value_error("gap_quantile(): q must be in [0, 1]");
+             return s.gaps.empty() ? std::optional<double>() : std::optional<double>(study::quantile(s.gaps, q));
+           }, py::arg("q"), "The q-quantile (nearest rank) of the gaps to the proven optimum; None if there is none.")
+      .def("__repr__", [](const study::MethodSummary& s) {
+        return "<coba.GapSummary " + s.method + ": " + std::to_string(s.valid) + "/" + std::to_string(s.instances) + " valid>";
+      });
+
+  py::class_<PyMisbehaviour>(m, "Misbehaviour", "A method that misbehaved on an instance (invalid, below, malformed, crash).")
+      .def_readonly("key", &PyMisbehaviour::key)
+      .def_readonly("seed", &PyMisbehaviour::seed)
+      .def_readonly("method", &PyMisbehaviour::method)
+      .def_readonly("outcome", &PyMisbehaviour::outcome)
+      .def_readonly("what", &PyMisbehaviour::what)
+      .def_readonly("instance", &PyMisbehaviour::instance)
+      .def_readonly("shrunk", &PyMisbehaviour::shrunk)
+      .def("__repr__", [](const PyMisbehaviour& b) { return "<coba.Misbehaviour " + b.method + " on " + b.key + ": " + b.what + ">"; });
+
+  py::class_<PyGapStudy>(m, "GapStudy", "What gap_study() found: rows, per-method summaries, misbehaviours.")
+      .def_property_readonly("rows", [](const PyGapStudy& s) { return s.result.rows; })
+      .def_readonly("summary", &PyGapStudy::summaries)
+      .def_property_readonly("methods", [](const PyGapStudy& s) {
+        std::vector<std::string> names;
+        for (const study::MethodSpec& method : s.methods) names.push_back(method.name);
+        return names;
+      })
+      .def_property_readonly("unreadable", [](const PyGapStudy& s) { return s.result.unreadable; })
+      .def_property_readonly("instances", [](const PyGapStudy& s) { return s.result.instances; })
+      .def_property_readonly("exact_optimal", [](const PyGapStudy& s) { return s.result.exact_optimal; })
+      .def_property_readonly("exact_unallocatable", [](const PyGapStudy& s) { return s.result.exact_unallocatable; })
+      .def_property_readonly("exact_limit", [](const PyGapStudy& s) { return s.result.exact_limit; })
+      .def_property_readonly("misbehaviours", [](const PyGapStudy& s) {
+        std::vector<PyMisbehaviour> out;
+        for (std::size_t k = 0; k < s.result.misbehaviours.size(); ++k) {
+          const study::Misbehaviour& b = s.result.misbehaviours[k];
+          PyMisbehaviour p{b.instance.key, b.instance.seed, b.method.name, study::to_string(b.outcome), b.what,
+                           PyInstance{b.instance.instance, {}, false, false}, std::nullopt};
+          if (k < s.shrunk.size()) p.shrunk = PyInstance{s.shrunk[k].instance, {}, false, false};
+          out.push_back(std::move(p));
+        }
+        return out;
+      })
+      .def("table", [](const PyGapStudy& s) { return text_of([&](std::ostream& o) { study::write_table(o, s.summaries); }); },
+           "The table `coba gap` prints.")
+      .def("csv", [](const PyGapStudy& s) { return text_of([&](std::ostream& o) { study::write_csv(o, s.result.rows); }); },
+           "The CSV `coba gap --csv` writes.")
+      .def("svg", [](const PyGapStudy& s, const std::string& title) {
+             return text_of([&](std::ostream& o) { study::write_gap_svg(o, s.summaries, title); });
+           }, py::arg("title") = "Optimality gap", "The plot `coba gap --plot` writes (SVG text).")
+      .def("__repr__", [](const PyGapStudy& s) {
+        return "<coba.GapStudy " + std::to_string(s.result.instances) + " instances, " +
+               std::to_string(s.result.misbehaviours.size()) + " misbehaviours>";
+      });
+
+  m.def("gap_study", &gap_study, py::arg("count") = 100, py::arg("seed") = 1,
+        py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"}, py::kw_only(),
+        py::arg("instances") = py::none(), py::arg("options") = py::dict(), py::arg("time_limit") = 0.0,
+        py::arg("method_time_limit") = 60.0, py::arg("method_memory") = "", py::arg("jobs") = 1, py::arg("shrink") = false,
+        py::arg("shrink_runs") = 500, py::arg("shrink_seconds") = 60.0, py::arg("first") = py::none(),
+        py::arg("last") = py::none(), "The gap study of `coba gap` (docs/python.md).");
+}
+
+}  // namespace coba::python
