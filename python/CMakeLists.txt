@@ -28,7 +28,7 @@ target_link_libraries(_coba PRIVATE coba::model coba::verify coba::solver coba::
 set_target_properties(_coba PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${coba_python_dir})
 coba_warnings(_coba)
 
-set(coba_python_files __init__.py _errors.py _files.py testing.py _coba.pyi py.typed)
+set(coba_python_files __init__.py _errors.py _files.py testing.py distributed.py _coba.pyi py.typed)
 foreach(f ${coba_python_files})
   configure_file(coba/${f} ${coba_python_dir}/${f} COPYONLY)
 endforeach()

@@ -37,11 +37,12 @@ DEFAULT_METHODS = ("coba", "greedy", "traderbots", "cobos")
 @contextlib.contextmanager
 def local_client(workers=None):
     """A Client of a LocalCluster on this machine: ``workers`` worker
-    processes (default: one per core), one thread each, no dashboard."""
+    processes (default: one per core), one thread each, the HTTP port (dashboard,
+    health checks) any free one, so that clusters side by side do not clash."""
     from distributed import Client, LocalCluster
 
     n = workers or os.cpu_count() or 1
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
         with Client(cluster) as client:
             yield client
 
@@ -72,7 +73,8 @@ def gap_study(client=None, count=100, seed=1, methods=DEFAULT_METHODS, *, chunk=
     shrink = options.pop("shrink", False)
     shrink_options = {k: options.pop(k) for k in ("shrink_runs", "shrink_seconds") if k in options}
     if instances is not None:
-        instances = [os.fspath(p) for p in instances]  # paths: the workers read them
+        # Paths (the workers read them): str, as pickled to the workers.
+        instances = [os.fspath(p) if isinstance(p, os.PathLike) else p for p in instances]
         options["instances"] = instances
     total = len(instances) if instances is not None else count
     if not isinstance(total, int) or total < 1:

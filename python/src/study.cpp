@@ -20,6 +20,7 @@
 #include "coba/io/number.hpp"
 #include "coba/model/json_io.hpp"
 #include "coba/study/report.hpp"
+#include "coba/study/shard.hpp"
 #include "coba/study/shrink.hpp"
 #include "coba/study/study.hpp"
 
@@ -31,6 +32,7 @@ namespace {
 /// misbehaviour.
 struct PyGapStudy {
   std::vector<study::MethodSpec> methods;
+  study::StudySpec spec;
   study::StudyResult result;
   std::vector<study::MethodSummary> summaries;
   std::vector<study::Shrunk> shrunk;
@@ -167,12 +169,12 @@ struct Sources {
   std::vector<std::string> files;                  ///< with generate unset: by path ...
   std::vector<std::optional<PyInstance>> objects;  ///< ... or given as coba.Instance (same index)
   std::uint64_t seed = 0;
-  std::size_t first = 0, last = 0;  ///< instances [first, last) of the study
+  std::size_t count = 0;  ///< instances of the study
 };
 
 study::InstanceSource source_of(const Sources& s) {
   return [&s](std::size_t k) {
-    const std::size_t index = s.first + k;
+    const std::size_t index = k;
     const std::uint64_t seed = s.seed + static_cast<std::uint64_t>(index);
     study::InstanceLoad load;
     if (s.generate) {
@@ -195,38 +197,53 @@ study::InstanceSource source_of(const Sources& s) {
   };
 }
 
-PyGapStudy gap_study(std::size_t count, std::uint64_t seed, const py::object& methods, const py::object& instances,
-                     const py::dict& options, double time_limit, double method_time_limit, const std::string& method_memory,
-                     int jobs, bool shrink, int shrink_runs, double shrink_seconds, std::optional<std::size_t> first,
-                     std::optional<std::size_t> last) {
-  PyGapStudy out;
-  out.methods = parse_methods(methods);
-  study::StudyOptions so;
-  so.methods = out.methods;
-  so.time_limit = checked_limit("time_limit", time_limit);
-  so.external.wall_seconds = checked_limit("method_time_limit", method_time_limit);
-  if (!method_memory.empty()) {
-    const std::optional<std::uint64_t> bytes = io::parse_byte_size(method_memory);
-    if (!bytes) throw py::value_error("gap_study(): method_memory: expected a size in bytes with an optional K, M or G (512M), got " + method_memory);
+/// A study as the caller described it, checked: its methods, options,
+/// instances and spec (shard.hpp).
+struct PreparedStudy {
+  study::StudyOptions options;
+  Sources sources;
+  study::StudySpec spec;
+};
+
+/// The keywords gap_study() and gap_shard() share.
+struct StudyArguments {
+  std::size_t count = 100;
+  std::uint64_t seed = 1;
+  py::object methods;
+  py::object instances;
+  py::dict generator;
+  double time_limit = 0.0;
+  double method_time_limit = 60.0;
+  std::string method_memory;
+  int jobs = 1;
+};
+
+PreparedStudy prepare(const StudyArguments& a) {
+  PreparedStudy out;
+  study::StudyOptions& so = out.options;
+  so.methods = parse_methods(a.methods);
+  so.time_limit = checked_limit("time_limit", a.time_limit);
+  so.external.wall_seconds = checked_limit("method_time_limit", a.method_time_limit);
+  if (!a.method_memory.empty()) {
+    const std::optional<std::uint64_t> bytes = io::parse_byte_size(a.method_memory);
+    if (!bytes) throw py::value_error("gap_study(): method_memory: expected a size in bytes with an optional K, M or G (512M), got " + a.method_memory);
     so.external.memory_bytes = *bytes;
   }
-  if (jobs < 1 || jobs > 256) throw py::value_error("gap_study(): jobs must be in 1..256");
-  so.jobs = jobs;
-  if (shrink_runs < 1 || shrink_runs > 1000000) throw py::value_error("gap_study(): shrink_runs must be in 1..1000000");
-  checked_limit("shrink_seconds", shrink_seconds);
+  if (a.jobs < 1 || a.jobs > 256) throw py::value_error("gap_study(): jobs must be in 1..256");
+  so.jobs = a.jobs;
 
-  Sources sources;
-  sources.seed = seed;
-  std::size_t total = count;
-  if (instances.is_none()) {
-    sources.generate = generate_options_from(seed, options, "gap_study()");
+  Sources& sources = out.sources;
+  sources.seed = a.seed;
+  std::size_t total = a.count;
+  if (a.instances.is_none()) {
+    sources.generate = generate_options_from(a.seed, a.generator, "gap_study()");
   } else {
-    if (!options.empty()) throw py::value_error("gap_study(): generator options are for generated instances; with instances= the instances are given");
-    for (const py::handle item : instances) {
+    if (!a.generator.empty()) throw py::value_error("gap_study(): generator options are for generated instances; with instances= the instances are given");
+    for (const py::handle item : a.instances) {
       if (py::isinstance<PyInstance>(item)) {
         const PyInstance& given = usable(item.cast<const PyInstance&>());
-        sources.files.push_back(given.instance.name.empty() ? "instance" + std::to_string(sources.files.size())
-                                                             : given.instance.name + "#" + std::to_string(sources.files.size()));
+        const std::string index = std::to_string(sources.files.size());
+        sources.files.push_back(given.instance.name.empty() ? "instance#" + index : given.instance.name + "#" + index);
         sources.objects.emplace_back(given);
       } else {
         sources.files.push_back(py::str(py::module_::import("os").attr("fspath")(item)));
@@ -238,26 +255,111 @@ PyGapStudy gap_study(std::size_t count, std::uint64_t seed, const py::object& me
   if (total == 0 || total > static_cast<std::size_t>(study::kMaxStudyInstances)) {
     throw py::value_error("gap_study(): between 1 and " + std::to_string(study::kMaxStudyInstances) + " instances");
   }
-  sources.first = first.value_or(0);
-  sources.last = last.value_or(total);
-  if (sources.first > sources.last || sources.last > total) throw py::value_error("gap_study(): first/last outside the study's instances");
+  sources.count = total;
 
-  const study::InstanceSource source = source_of(sources);
-  out.result = run_interruptible([&](const std::atomic<bool>& stop) {
+  study::StudySpec& spec = out.spec;
+  spec.methods = so.methods;
+  spec.time_limit = so.time_limit;
+  spec.external = so.external;
+  spec.generate = sources.generate;
+  spec.seed = a.seed;
+  spec.count = total;
+  if (!sources.generate) spec.files = sources.files;
+  return out;
+}
+
+PyGapStudy finish(std::vector<study::MethodSpec> methods, study::StudySpec spec, study::StudyResult result) {
+  PyGapStudy out;
+  out.methods = std::move(methods);
+  out.spec = std::move(spec);
+  out.result = std::move(result);
+  out.summaries = study::summarise(out.result.rows, out.methods);
+  return out;
+}
+
+/// Shrinks the study's misbehaviours (shrink.hpp), their instances made
+/// again from the spec where the study came from shards (which keep keys).
+void shrink(PyGapStudy& s, int runs, double seconds, double method_time_limit) {
+  if (runs < 1 || runs > 1000000) throw py::value_error("gap_study(): shrink_runs must be in 1..1000000");
+  checked_limit("shrink_seconds", seconds);
+  for (study::Misbehaviour& m : s.result.misbehaviours) {
+    if (!m.instance.instance.tree.nodes.empty()) continue;
+    if (s.spec.generate) {
+      model::GenerateOptions g = *s.spec.generate;
+      g.seed = m.instance.seed;
+      m.instance.instance = model::generate_instance(g);
+    } else {
+      m.instance.instance = instance_from_path(m.instance.key).instance;
+    }
+  }
+  for (study::Misbehaviour& m : s.result.misbehaviours) {
+    for (const study::MethodSpec& spec : s.methods) {
+      if (spec.name == m.method.name) m.method = spec;  // with its callable
+    }
+  }
+  study::StudyOptions so;
+  so.methods = s.methods;
+  so.time_limit = s.spec.time_limit;
+  so.external = s.spec.external;
+  so.external.wall_seconds = method_time_limit;
+  s.shrunk = run_interruptible([&](const std::atomic<bool>& stop) {
     study::StudyOptions run = so;
     run.stop = &stop;
-    return study::run_study(sources.last - sources.first, source, run);
+    return study::shrink_all(s.result.misbehaviours, run, {runs, seconds});
   });
-  if (shrink && !out.result.misbehaviours.empty()) {
-    out.shrunk = run_interruptible([&](const std::atomic<bool>& stop) {
-      study::StudyOptions run = so;
-      run.stop = &stop;
-      return study::shrink_all(out.result.misbehaviours, run, {shrink_runs, shrink_seconds});
-    });
-  }
-  out.summaries = study::summarise(out.result.rows, out.methods);
-  // The Python callables die with the GIL held (the study's copies are gone).
+}
+
+PyGapStudy gap_study(const StudyArguments& arguments, bool do_shrink, int shrink_runs, double shrink_seconds) {
+  PreparedStudy p = prepare(arguments);
+  const study::InstanceSource source = source_of(p.sources);
+  study::StudyResult result = run_interruptible([&](const std::atomic<bool>& stop) {
+    study::StudyOptions run = p.options;
+    run.stop = &stop;
+    return study::run_study(p.sources.count, source, run);
+  });
+  PyGapStudy out = finish(p.options.methods, p.spec, std::move(result));
+  if (do_shrink && !out.result.misbehaviours.empty()) shrink(out, shrink_runs, shrink_seconds, arguments.method_time_limit);
   return out;
+}
+
+/// Shard `index` of `of` of the study, as the text of a coba-gap-shard
+/// document (docs/distributed.md); "" when only checking the arguments.
+std::string gap_shard(int index, int of, const StudyArguments& arguments, bool check_only) {
+  PreparedStudy p = prepare(arguments);
+  for (const std::optional<PyInstance>& given : p.sources.objects) {
+    if (given) throw py::value_error("gap_study(): a sharded study reads its instances from files: give paths, not coba.Instance objects");
+  }
+  if (of < 1 || index < 1 || index > of) throw py::value_error("gap_shard(): need 1 <= index <= of");
+  if (check_only) return {};
+  const study::InstanceSource source = source_of(p.sources);
+  const study::StudyShard shard = run_interruptible([&](const std::atomic<bool>& stop) {
+    study::StudyOptions run = p.options;
+    run.stop = &stop;
+    return study::run_shard(p.spec, index, of, source, run);
+  });
+  if (shard.result.stopped) throw py::value_error("gap_shard(): stopped");
+  return study::shard_to_json(shard).dump();
+}
+
+/// The study of the shards (their texts), its methods `methods` (those
+/// the shards ran: Python callables for shrinking).
+PyGapStudy merge_gap_shards(const std::vector<std::string>& texts, const py::object& methods) {
+  std::vector<study::StudyShard> shards;
+  std::vector<std::string> sources;
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    sources.push_back("shard " + std::to_string(k + 1));
+    study::ShardRead read = study::parse_shard(texts[k], sources.back());
+    if (!read.shard) throw py::value_error("merge_gap_shards(): " + read.error);
+    shards.push_back(std::move(*read.shard));
+  }
+  study::MergedStudy merged = study::merge_shards(std::move(shards), sources);
+  if (!merged.error.empty()) throw py::value_error("merge_gap_shards(): " + merged.error);
+  std::vector<study::MethodSpec> given = parse_methods(methods);
+  std::vector<std::string> names, shard_names;
+  for (const study::MethodSpec& m : given) names.push_back(m.name);
+  for (const study::MethodSpec& m : merged.spec.methods) shard_names.push_back(m.name);
+  if (names != shard_names) throw py::value_error("merge_gap_shards(): the shards ran other methods than those given");
+  return finish(std::move(given), std::move(merged.spec), std::move(merged.result));
 }
 
 template <class Write>
@@ -398,12 +500,50 @@ void register_study(py::module_& m) {
                std::to_string(s.result.misbehaviours.size()) + " misbehaviours>";
       });
 
-  m.def("gap_study", &gap_study, py::arg("count") = 100, py::arg("seed") = 1,
+  // The keywords of a study, for gap_study() and gap_shard() alike.
+  const auto arguments = [](std::size_t count, std::uint64_t seed, py::object methods, py::object instances, py::dict options,
+                            double time_limit, double method_time_limit, std::string method_memory, int jobs) {
+    return StudyArguments{count, seed, std::move(methods), std::move(instances), std::move(options), time_limit,
+                          method_time_limit, std::move(method_memory), jobs};
+  };
+  m.def("gap_study", [arguments](std::size_t count, std::uint64_t seed, py::object methods, py::object instances, py::dict options,
+                                 double time_limit, double method_time_limit, std::string method_memory, int jobs, bool do_shrink,
+                                 int shrink_runs, double shrink_seconds) {
+          return gap_study(arguments(count, seed, std::move(methods), std::move(instances), std::move(options), time_limit,
+                                     method_time_limit, std::move(method_memory), jobs),
+                           do_shrink, shrink_runs, shrink_seconds);
+        },
+        py::arg("count") = 100, py::arg("seed") = 1,
         py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"}, py::kw_only(),
         py::arg("instances") = py::none(), py::arg("options") = py::dict(), py::arg("time_limit") = 0.0,
         py::arg("method_time_limit") = 60.0, py::arg("method_memory") = "", py::arg("jobs") = 1, py::arg("shrink") = false,
-        py::arg("shrink_runs") = 500, py::arg("shrink_seconds") = 60.0, py::arg("first") = py::none(),
-        py::arg("last") = py::none(), "The gap study of `coba gap` (docs/python.md).");
+        py::arg("shrink_runs") = 500, py::arg("shrink_seconds") = 60.0, "The gap study of `coba gap` (docs/python.md).");
+  m.def("gap_shard", [arguments](int index, int of, std::size_t count, std::uint64_t seed, py::object methods, py::object instances,
+                                 py::dict options, double time_limit, double method_time_limit, std::string method_memory, int jobs,
+                                 bool check_only) {
+          return gap_shard(index, of,
+                           arguments(count, seed, std::move(methods), std::move(instances), std::move(options), time_limit,
+                                     method_time_limit, std::move(method_memory), jobs),
+                           check_only);
+        },
+        py::arg("index"), py::arg("of"), py::arg("count") = 100, py::arg("seed") = 1,
+        py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"}, py::kw_only(),
+        py::arg("instances") = py::none(), py::arg("options") = py::dict(), py::arg("time_limit") = 0.0,
+        py::arg("method_time_limit") = 60.0, py::arg("method_memory") = "", py::arg("jobs") = 1, py::arg("check_only") = false,
+        "Shard index/of of a gap study, as coba-gap-shard text (coba gap --shard; docs/distributed.md).");
+  m.def("merge_gap_shards", &merge_gap_shards, py::arg("shards"),
+        py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"},
+        "The study of shards 1..N (their texts), as coba merge merges them.");
+  m.def("shrink_gap_study", [](PyGapStudy s, int shrink_runs, double shrink_seconds, double method_time_limit) {
+          shrink(s, shrink_runs, shrink_seconds, method_time_limit);
+          return s;
+        }, py::arg("study"), py::arg("shrink_runs") = 500, py::arg("shrink_seconds") = 60.0, py::arg("method_time_limit") = 60.0,
+        "The study with its misbehaviours shrunk.");
+  m.def("shard_range", [](std::size_t count, int index, int of) {
+          if (of < 1 || index < 1 || index > of) throw py::value_error("shard_range(): need 1 <= index <= of");
+          const study::ShardRange r = study::shard_range(count, index, of);
+          return std::make_pair(r.first, r.last);
+        }, py::arg("count"), py::arg("index"), py::arg("of"), "Instances [first, last) of shard index of `of`.");
 }
 
 }  // namespace coba::python

@@ -47,18 +47,6 @@ constexpr std::pair<const char*, double G::*> kDoubleOptions[] = {
     {"arena", &G::arena},
     {"horizon", &G::horizon}};
 
-// The kinds by name (method.hpp has no to_string for them).
-// MethodKind::Callback, once method.hpp has it, is "callback" (name only).
-constexpr std::pair<MethodKind, const char*> kKinds[] = {
-    {MethodKind::Heuristic, "heuristic"}, {MethodKind::Exact, "exact"}, {MethodKind::External, "external"}};
-
-const char* kind_name(MethodKind kind) {
-  for (const auto& [k, name] : kKinds) {
-    if (k == kind) return name;
-  }
-  return "?";
-}
-
 constexpr Outcome kOutcomes[] = {Outcome::Valid,   Outcome::NoAllocation, Outcome::Invalid,  Outcome::Below,
                                  Outcome::Malformed, Outcome::Crashed,    Outcome::TimedOut, Outcome::OutOfMemory};
 constexpr RunEnd kRunEnds[] = {RunEnd::Allocated, RunEnd::NoAllocation, RunEnd::Malformed,
@@ -77,7 +65,7 @@ json optional_number(const std::optional<double>& v) { return v ? number(*v) : j
 
 json spec_to_json(const StudySpec& spec) {
   json methods = json::array();
-  for (const MethodSpec& m : spec.methods) methods.push_back({{"name", m.name}, {"kind", kind_name(m.kind)}, {"command", m.command}});
+  for (const MethodSpec& m : spec.methods) methods.push_back({{"name", m.name}, {"kind", to_string(m.kind)}, {"command", m.command}});
   json generate = nullptr;
   if (spec.generate) {
     generate = json::object();
@@ -199,7 +187,7 @@ MethodSpec read_method(const json& j, const std::string& ptr) {
   const std::string command = get_string(j["command"], ptr + "/command");
   if (kind == "heuristic" || kind == "exact") {
     const std::optional<MethodSpec> spec = parse_builtin_method(name);
-    if (!spec || kind_name(spec->kind) != kind) throw Bad{ptr + "/name", fmt::format("\"{}\" is no {} method", name, kind)};
+    if (!spec || to_string(spec->kind) != kind) throw Bad{ptr + "/name", fmt::format("\"{}\" is no {} method", name, kind)};
     if (!command.empty()) throw Bad{ptr + "/command", "a built-in method has no command"};
     return *spec;
   }
@@ -208,7 +196,16 @@ MethodSpec read_method(const json& j, const std::string& ptr) {
     if (!parsed.ok()) throw Bad{ptr, parsed.error};
     return parsed.spec;
   }
-  throw Bad{ptr + "/kind", fmt::format("expected heuristic, exact or external, got \"{}\"", kind)};
+  if (kind == "callback") {
+    // A function of the process that ran the shard (a Python callable): kept
+    // by name, to be compared and named; it cannot be run from here.
+    if (!command.empty()) throw Bad{ptr + "/command", "a callback method has no command"};
+    CallbackMethod made = callback_method(name, [](const model::Instance&, const RunOptions&) { return CallbackRun{}; });
+    if (!made.ok()) throw Bad{ptr + "/name", made.error};
+    made.spec.allocator = nullptr;
+    return made.spec;
+  }
+  throw Bad{ptr + "/kind", fmt::format("expected heuristic, exact, external or callback, got \"{}\"", kind)};
 }
 
 StudySpec read_spec(const json& j, const std::string& ptr) {

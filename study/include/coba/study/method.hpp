@@ -45,7 +45,8 @@ using Allocator = std::function<CallbackRun(const model::Instance& instance, con
 /// kind == Heuristic ⇔ heuristic set (and name == to_string(*heuristic));
 /// kind == Exact ⇔ name == "exact"; kind == External ⇔ command non-empty
 /// (a /bin/sh command line with the placeholders {instance} and {output});
-/// kind == Callback ⇔ allocator set.
+/// kind == Callback ⇒ command empty, and allocator set to run it (a spec
+/// read back from a shard, shard.hpp, has none: it names the method only).
 struct MethodSpec {
   std::string name;
   MethodKind kind = MethodKind::Exact;
