@@ -23,7 +23,7 @@ coba_warnings(coba_light_commands)
 add_executable(${coba_full_name}
   coba/full_main.cpp coba/solve_commands.cpp coba/repair_commands.cpp
   coba/allocate_commands.cpp coba/gap_commands.cpp
-  coba/sim_commands.cpp coba/sweep_commands.cpp coba/tune_commands.cpp)
+  coba/sim_commands.cpp coba/sweep_commands.cpp coba/sweep_shard.cpp coba/tune_commands.cpp coba/merge_commands.cpp)
 target_link_libraries(${coba_full_name} PRIVATE coba_light_commands)
 foreach(module solver heuristic study sim)
   if(TARGET coba_${module})

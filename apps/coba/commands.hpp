@@ -41,6 +41,8 @@ void add_tune_commands(CLI::App& app, int& exit_code);
 void add_allocate_commands(CLI::App& app, int& exit_code);
 /// Registers `coba gap` (the gap study, docs/gap-study.md).
 void add_gap_commands(CLI::App& app, int& exit_code);
+/// Registers `coba merge` (the shards of a gap study or a sweep, docs/distributed.md).
+void add_merge_commands(CLI::App& app, int& exit_code);
 /// The generator's options (--seed, --robots, ...), as `coba gen` and `coba gap` take them.
 void add_generate_options(CLI::App& cmd, model::GenerateOptions& g);
 

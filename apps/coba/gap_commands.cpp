@@ -15,6 +15,7 @@
 
 #include "coba/atomic_file.hpp"
 #include "coba/commands.hpp"
+#include "coba/gap_report.hpp"
 #include "coba/io/input.hpp"
 #include "coba/io/number.hpp"
 #include "coba/model/generate.hpp"
@@ -22,8 +23,10 @@
 #include "coba/model/load.hpp"
 #include "coba/options.hpp"
 #include "coba/progress.hpp"
+#include "coba/shard_options.hpp"
 #include "coba/study/external.hpp"
 #include "coba/study/report.hpp"
+#include "coba/study/shard.hpp"
 #include "coba/study/shrink.hpp"
 #include "coba/study/study.hpp"
 
@@ -49,6 +52,8 @@ struct GapCommandOptions {
   int shrink_runs = 500;
   double shrink_seconds = 60.0;
   bool progress = false;
+  std::string shard;       ///< K/N: run shard K of N only (docs/distributed.md)
+  std::string shard_file;  ///< where the shard's result goes, for coba merge
   std::vector<std::string> generator_option_names;  ///< refused with --instances (all but --seed)
 };
 
@@ -244,6 +249,8 @@ int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
     std::cerr << "coba gap: " << bad << '\n';
     return kExitBadInput;
   }
+  const std::optional<study::ShardArgument> shard_arg = parse_shard_options(opt.shard, opt.shard_file, "coba gap");
+  if (!shard_arg) return kExitBadInput;
   study::StudyOptions so;
   if (const std::string bad = parse_methods(opt, so.methods); !bad.empty()) {
     std::cerr << "coba gap: " << bad << '\n';
@@ -274,8 +281,8 @@ int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
       return kExitBadInput;
     }
   }
-  // Opened now: an unwritable --csv or --plot fails before the study, not after it.
-  OpenedOutputs outputs = open_outputs(files, {opt.csv, opt.plot});
+  // Opened now: an unwritable --csv, --plot or --shard-file fails before the study, not after it.
+  OpenedOutputs outputs = open_outputs(files, {opt.csv, opt.plot, opt.shard_file});
   if (!outputs.ok()) {
     std::cerr << "coba gap: " << outputs.error << '\n';
     return kExitBadInput;
@@ -283,7 +290,14 @@ int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
   const bool progress = show_progress(opt.progress);
   if (progress) so.progress = draw_progress;
 
-  const std::size_t count = generated ? static_cast<std::size_t>(opt.count) : files.size();
+  study::StudySpec spec;
+  spec.methods = so.methods;
+  spec.time_limit = so.time_limit;
+  spec.external = so.external;
+  if (generated) spec.generate = opt.generate;
+  spec.seed = opt.generate.seed;
+  spec.count = generated ? static_cast<std::size_t>(opt.count) : files.size();
+  spec.files = files;
   const study::InstanceSource source = [&](std::size_t k) {
     const std::uint64_t seed = opt.generate.seed + static_cast<std::uint64_t>(k);
     if (!generated) return load_study_instance(files[k], seed);
@@ -293,32 +307,14 @@ int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
     load.instance = study::StudyInstance{std::to_string(seed), seed, model::generate_instance(g)};
     return load;
   };
-  const study::StudyResult result = study::run_study(count, source, so);
+  // A shard runs its instances only (instance k still has seed + k); a whole study is shard 1 of 1.
+  const study::StudyShard shard = study::run_shard(spec, shard_arg->index, shard_arg->of, source, so);
+  const study::StudyResult& result = shard.result;
   if (progress) std::cerr << '\n';
-  for (const std::string& e : result.unreadable) std::cerr << "coba gap: skipped: " << e << '\n';
-
-  const std::vector<study::MethodSummary> summaries = study::summarise(result.rows, so.methods);
-  const std::string exact_line = fmt::format("exact: {} optimal, {} unallocatable, {} stopped by the time limit",
-                                             result.exact_optimal, result.exact_unallocatable, result.exact_limit);
-  if (generated) {
-    fmt::print("coba gap: {} instances, seeds {}..{}; {}\n", opt.count, opt.generate.seed,
-               opt.generate.seed + static_cast<std::uint64_t>(opt.count) - 1, exact_line);
-  } else {
-    fmt::print("coba gap: {} instances from {} files ({} unreadable); {}\n", result.instances, files.size(),
-               result.unreadable.size(), exact_line);
-  }
-  study::write_table(std::cout, summaries);
-  std::cout.flush();
-  bool files_ok = true;
-  if (outputs.files[0] != nullptr) {
-    files_ok &= finish_output(*outputs.files[0], [&](std::ostream& o) { study::write_csv(o, result.rows); });
-  }
-  if (outputs.files[1] != nullptr) {
-    const std::string title =
-        generated ? fmt::format("Optimality gap on {} instances (seed {}, {} with an optimum)", opt.count, opt.generate.seed,
-                                result.exact_optimal)
-                  : fmt::format("Optimality gap on {} instances ({} with an optimum)", result.instances, result.exact_optimal);
-    files_ok &= finish_output(*outputs.files[1], [&](std::ostream& o) { study::write_gap_svg(o, summaries, title); });
+  bool files_ok = report_gap_study(spec, result, {shard.index, shard.of, shard.range}, "coba gap", outputs.files[0].get(),
+                                   outputs.files[1].get());
+  if (outputs.files[2] != nullptr) {
+    files_ok &= finish_output(*outputs.files[2], [&](std::ostream& o) { o << study::shard_to_json(shard).dump() << '\n'; });
   }
   if (!files_ok) return kExitBadInput;
   // Every misbehaviour is a bug (in coba, or in the user's allocator): keep the smallest instance showing it.
@@ -328,6 +324,40 @@ int run_gap(const GapCommandOptions& opt, const CLI::App& cmd) {
 }
 
 }  // namespace
+
+bool report_gap_study(const study::StudySpec& spec, const study::StudyResult& result, const GapPart& part, const char* command,
+                      AtomicFile* csv, AtomicFile* plot) {
+  for (const std::string& e : result.unreadable) std::cerr << command << ": skipped: " << e << '\n';
+  const std::vector<study::MethodSummary> summaries = study::summarise(result.rows, spec.methods);
+  const std::string exact_line = fmt::format("exact: {} optimal, {} unallocatable, {} stopped by the time limit",
+                                             result.exact_optimal, result.exact_unallocatable, result.exact_limit);
+  const bool generated = spec.generate.has_value();
+  const std::string shard =
+      part.whole() ? std::string()
+                   : fmt::format(" shard {}/{}, {} {}..{} of {};", part.index, part.of, generated ? "instances" : "files",
+                                 part.range.first, part.range.last == 0 ? 0 : part.range.last - 1, spec.count);
+  const std::uint64_t first_seed = spec.seed + (part.whole() ? 0 : part.range.first);
+  const std::size_t size = part.whole() ? spec.count : part.range.last - part.range.first;
+  // The single run's header line: `coba merge` prints it as `coba gap` does.
+  if (generated) {
+    fmt::print("coba gap:{} {} instances, seeds {}..{}; {}\n", shard, size, first_seed,
+               first_seed + static_cast<std::uint64_t>(size) - 1, exact_line);
+  } else {
+    fmt::print("coba gap:{} {} instances from {} files ({} unreadable); {}\n", shard, result.instances, size,
+               result.unreadable.size(), exact_line);
+  }
+  study::write_table(std::cout, summaries);
+  std::cout.flush();
+  bool files_ok = true;
+  if (csv != nullptr) files_ok &= finish_output(*csv, [&](std::ostream& o) { study::write_csv(o, result.rows); });
+  if (plot != nullptr) {
+    const std::string title =
+        generated ? fmt::format("Optimality gap on {} instances (seed {}, {} with an optimum)", size, first_seed, result.exact_optimal)
+                  : fmt::format("Optimality gap on {} instances ({} with an optimum)", result.instances, result.exact_optimal);
+    files_ok &= finish_output(*plot, [&](std::ostream& o) { study::write_gap_svg(o, summaries, title); });
+  }
+  return files_ok;
+}
 
 void add_gap_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<GapCommandOptions>();
@@ -375,6 +405,10 @@ void add_gap_commands(CLI::App& app, int& exit_code) {
       ->check(at_least(0))
       ->capture_default_str();
   cmd->add_flag("--progress", opt->progress, "Show the progress bar even when stderr is not a terminal");
+  cmd->add_option("--shard", opt->shard,
+                  "K/N: study only shard K of N of the instances (contiguous, balanced; instance k keeps seed + k), for "
+                  "coba merge (docs/distributed.md)");
+  cmd->add_option("--shard-file", opt->shard_file, "With --shard: write the shard's result here (JSON, for coba merge)");
   cmd->callback([opt, cmd, &exit_code] { exit_code = run_gap(*opt, *cmd); });
 }
 

@@ -23,9 +23,11 @@
 #include "coba/commands.hpp"
 #include "coba/options.hpp"
 #include "coba/progress.hpp"
+#include "coba/shard_options.hpp"
 #include "coba/sim_config_input.hpp"
 #include "coba/sim/config.hpp"
 #include "coba/sim/sweep.hpp"
+#include "coba/sweep_shard.hpp"
 
 namespace coba::apps {
 namespace {
@@ -42,6 +44,8 @@ struct SweepCommandOptions {
   unsigned jobs = 0;
   bool no_plot = false;
   bool progress = false;  ///< draw the bar even when stderr is not a terminal
+  std::string shard;       ///< K/N: compute shard K of N of the runs only (docs/distributed.md)
+  std::string shard_file;  ///< where the shard's results go, for coba merge
 };
 
 /// Counters of one sweep, printed `name: value`.
@@ -52,28 +56,14 @@ struct SweepStats {
   double seconds = 0.0;  ///< wall time of the computed runs
 };
 
-/// One run of one figure, with where its result lives.
-struct Job {
-  std::size_t figure = 0;  ///< index into the figures
-  sim::SweepRun run;
-  fs::path file;
-  std::string fingerprint;
-};
-
 fs::path run_file(const fs::path& dir, const sim::Figure& f, const sim::SweepRun& r) {
   return dir / fmt::format("fig{}", f.number) / "runs" / fmt::format("p{}-{}-r{}.json", r.point, sim::to_string(r.approach), r.run);
 }
 
 nlohmann::json to_json(const sim::SweepRunResult& r, const std::string& fingerprint) {
-  return {{"format", "coba-sweep-run 1"},
-          {"fingerprint", fingerprint},
-          {"nct", r.nct},
-          {"nft", r.nft},
-          {"sites_issued", r.sites_issued},
-          {"sites_discovered", r.sites_discovered},
-          {"auctions_candidate_absent", r.auctions_candidate_absent},
-          {"indirect_awards", r.indirect_awards},
-          {"mean_subnetworks", r.mean_subnetworks}};
+  nlohmann::json j = {{"format", "coba-sweep-run 1"}, {"fingerprint", fingerprint}};
+  j.update(run_result_to_json(r));
+  return j;
 }
 
 /// The stored result of a run, if the file holds one with this fingerprint.
@@ -134,104 +124,6 @@ class Progress {
   mutable std::mutex mutex_;
 };
 
-/// The CSV of a figure: one row per point and approach.
-std::string figure_csv(const sim::Figure& f, const std::vector<Job>& jobs, const std::vector<sim::SweepRunResult>& results, std::size_t fig) {
-  std::string csv =
-      "figure,parameter,point,label,x,social_entropy,approach,runs,nct_mean,nct_stddev,nct_ci95,nft_mean,nft_stddev,nft_ci95,"
-      "sites_issued_mean,sites_discovered_mean,candidate_absent_mean,indirect_awards_mean,mean_subnetworks_mean\n";
-  for (std::size_t p = 0; p < f.points.size(); ++p) {
-    for (const sim::Approach a : f.approaches) {
-      std::map<std::string, std::vector<double>> v;
-      for (std::size_t k = 0; k < jobs.size(); ++k) {
-        if (jobs[k].figure != fig || jobs[k].run.point != p || jobs[k].run.approach != a) continue;
-        const sim::SweepRunResult& r = results[k];
-        v["nct"].push_back(static_cast<double>(r.nct));
-        v["nft"].push_back(static_cast<double>(r.nft));
-        v["issued"].push_back(static_cast<double>(r.sites_issued));
-        v["discovered"].push_back(static_cast<double>(r.sites_discovered));
-        v["absent"].push_back(static_cast<double>(r.auctions_candidate_absent));
-        v["indirect"].push_back(static_cast<double>(r.indirect_awards));
-        v["subnetworks"].push_back(r.mean_subnetworks);
-      }
-      const sim::Summary nct = sim::summarize(v["nct"]), nft = sim::summarize(v["nft"]);
-      const auto mean = [&](const char* key) { return sim::summarize(v[key]).mean; };
-      const sim::SweepPoint& pt = f.points[p];
-      csv += fmt::format("{},{},{},{},{},{:.4f},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", f.number, f.parameter, p, pt.label, pt.x,
-                         pt.social_entropy, sim::to_string(a), nct.n, nct.mean, nct.stddev, nct.ci95, nft.mean, nft.stddev, nft.ci95,
-                         mean("issued"), mean("discovered"), mean("absent"), mean("indirect"), mean("subnetworks"));
-    }
-  }
-  return csv;
-}
-
-std::string gnuplot_quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-/// A gnuplot script that reads the CSV and draws NCT and NFT side by side,
-/// mean ± one standard deviation per approach (as the paper's figures).
-/// `all_zero[c]`: every value of panel c (NCT, NFT) is 0, so [0:*] would be
-/// an empty range (gnuplot warns and widens it): the panel gets [0:1].
-std::string figure_script(const sim::Figure& f, const fs::path& csv, const fs::path& png, const std::array<bool, 2>& all_zero) {
-  std::string xtics;
-  for (const sim::SweepPoint& p : f.points) xtics += fmt::format("{}{} {}", xtics.empty() ? "" : ", ", gnuplot_quote(p.label), p.x);
-  std::string s = fmt::format(
-      "set terminal pngcairo size 1200,480 font 'Sans,10' noenhanced\nset output {}\nset datafile separator ','\n"
-      "set key outside top center horizontal\nset grid ytics\nset xtics ({})\nset offsets graph 0.05, graph 0.05, 0, 0\n"
-      "set multiplot layout 1,2 title {}\n",
-      gnuplot_quote(png.string()), xtics, gnuplot_quote(f.title));
-  const std::string xlabel = f.parameter == "composition" ? "n_TYPE1/n_TYPE2/n_TYPE3" : f.parameter;
-  // The approaches' points sit side by side (1.5 % of the axis apart), so
-  // equal means do not hide each other's error bars.
-  double x_min = f.points.front().x, x_max = f.points.front().x;
-  for (const sim::SweepPoint& p : f.points) {
-    x_min = std::min(x_min, p.x);
-    x_max = std::max(x_max, p.x);
-  }
-  const double dodge = 0.015 * std::max(x_max - x_min, 1.0);
-  for (const auto& [column, name, zero] : {std::tuple{9, "NCT (completed sites)", all_zero[0]}, std::tuple{12, "NFT (failed sites)", all_zero[1]}}) {
-    s += fmt::format("set xlabel {}\nset ylabel {}\nset yrange [0:{}]\nplot ", gnuplot_quote(xlabel), gnuplot_quote(std::string(name) + ", mean ± sd"),
-                     zero ? "1" : "*");
-    for (std::size_t k = 0; k < f.approaches.size(); ++k) {
-      const std::string a = sim::to_string(f.approaches[k]);
-      const double shift = dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(f.approaches.size() - 1));
-      s += fmt::format("{}{} using ($5 + {:.6g}):(strcol(7) eq '{}' ? ${} : NaN):{} with yerrorlines lw 2 pt 7 title '{}'",
-                       k == 0 ? "" : ", \\\n     ", gnuplot_quote(csv.string()), shift, a, column, column + 1, a);
-    }
-    s += "\n";
-  }
-  return s + "unset multiplot\n";
-}
-
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-/// gnuplot on `script`; its messages (warnings included) are shown only when it fails.
-bool run_gnuplot(const fs::path& script) {
-  const fs::path log = script.string() + ".log";
-  const std::string command = "gnuplot " + gnuplot_quote(script.string()) + " >" + gnuplot_quote(log.string()) + " 2>&1";
-  const bool drawn = std::system(command.c_str()) == 0;
-  if (!drawn) {
-    std::ifstream in(log);
-    for (std::string line; std::getline(in, line);) std::cerr << "gnuplot: " << line << '\n';
-  }
-  std::error_code ec;
-  fs::remove(log, ec);
-  return drawn;
-}
-
-/// Whether every run of figure `fig` has NCT 0, and NFT 0: a panel to draw on [0:1].
-std::array<bool, 2> all_zero(const std::vector<Job>& jobs, const std::vector<sim::SweepRunResult>& results, std::size_t fig) {
-  std::array<bool, 2> zero{true, true};
-  for (std::size_t k = 0; k < jobs.size(); ++k) {
-    if (jobs[k].figure != fig) continue;
-    zero[0] = zero[0] && results[k].nct == 0;
-    zero[1] = zero[1] && results[k].nft == 0;
-  }
-  return zero;
-}
-
 int run_sweep(const SweepCommandOptions& opt) {
   const std::optional<sim::SimConfig> loaded = load_sim_config(opt.config, "coba sweep");
   if (!loaded) return kExitBadInput;
@@ -239,36 +131,36 @@ int run_sweep(const SweepCommandOptions& opt) {
   const std::int64_t steps = opt.steps.value_or(base.steps);
   const std::uint64_t seed = opt.seed.value_or(base.seed);
   base.steps = steps;  // validated below with the steps that will run (λ × steps bounds the sites)
-  std::vector<sim::Figure> figures;
-  for (const int n : opt.figures) {
-    std::optional<sim::Figure> f = sim::make_figure(n, base);
-    if (!f) {
-      std::cerr << "coba sweep: --figure: expected 5, 6, 7, 8 or 9, not " << n << '\n';
-      return kExitBadInput;
-    }
-    for (const sim::SweepPoint& p : f->points) {
-      if (const auto problems = sim::validate(p.config); !problems.empty()) {
-        std::cerr << "coba sweep: " << (opt.config.empty() ? std::string("the default config") : opt.config) << ": figure " << n << ", point "
-                  << p.label << ": at " << problems[0].describe() << '\n';
-        return kExitBadInput;
-      }
-    }
-    figures.push_back(std::move(*f));
+  const SweepSpec spec{opt.figures, opt.runs, steps, seed, base};
+  const std::optional<std::vector<sim::Figure>> made =
+      make_figures(spec, opt.config.empty() ? std::string("the default config") : opt.config, "coba sweep");
+  if (!made) return kExitBadInput;
+  const std::vector<sim::Figure>& figures = *made;
+  const std::optional<study::ShardArgument> shard_arg = parse_shard_options(opt.shard, opt.shard_file, "coba sweep");
+  if (!shard_arg) return kExitBadInput;
+  OpenedOutputs shard_output = open_outputs({}, {opt.shard_file});
+  if (!shard_output.ok()) {
+    std::cerr << "coba sweep: " << shard_output.error << '\n';
+    return kExitBadInput;
   }
 
   const fs::path out(opt.out);
   std::error_code ec;
-  std::vector<Job> jobs;
-  for (std::size_t i = 0; i < figures.size(); ++i) {
-    fs::create_directories(out / fmt::format("fig{}", figures[i].number) / "runs", ec);
+  for (const sim::Figure& f : figures) {
+    fs::create_directories(out / fmt::format("fig{}", f.number) / "runs", ec);
     if (ec) {
       std::cerr << "coba sweep: " << out.string() << ": cannot create the output folder: " << ec.message() << '\n';
       return kExitBadInput;
     }
-    for (const sim::SweepRun& r : sim::sweep_runs(figures[i], opt.runs)) {
-      jobs.push_back({i, r, run_file(out, figures[i], r), sim::run_fingerprint(figures[i], r, steps, seed)});
-    }
   }
+  // Every run of the sweep; a shard keeps its share of them (docs/distributed.md).
+  std::vector<sim::PlannedRun> jobs = sim::plan_sweep(figures, opt.runs, steps, seed);
+  const std::size_t all_runs = jobs.size();
+  const study::ShardRange range = study::shard_range(jobs.size(), shard_arg->index, shard_arg->of);
+  jobs = std::vector<sim::PlannedRun>(jobs.begin() + static_cast<std::ptrdiff_t>(range.first),
+                                      jobs.begin() + static_cast<std::ptrdiff_t>(range.last));
+  std::vector<fs::path> files;
+  for (const sim::PlannedRun& job : jobs) files.push_back(run_file(out, figures[job.figure], job.run));
 
   // Reuse what an earlier (perhaps interrupted) sweep stored; compute the rest.
   SweepStats stats;
@@ -276,7 +168,7 @@ int run_sweep(const SweepCommandOptions& opt) {
   std::vector<sim::SweepRunResult> results(jobs.size());
   std::vector<std::size_t> missing;
   for (std::size_t k = 0; k < jobs.size(); ++k) {
-    if (const auto stored = read_run(jobs[k].file, jobs[k].fingerprint)) {
+    if (const auto stored = read_run(files[k], jobs[k].fingerprint)) {
       results[k] = *stored;
       ++stats.runs_reused;
     } else {
@@ -288,10 +180,10 @@ int run_sweep(const SweepCommandOptions& opt) {
   std::mutex error_mutex;
   std::string write_error;
   sim::parallel_for(missing.size(), opt.jobs, [&](std::size_t m) {
-    const Job& job = jobs[missing[m]];
+    const sim::PlannedRun& job = jobs[missing[m]];
     results[missing[m]] = sim::run_sweep_point(figures[job.figure], job.run, steps, seed);
     std::string error;
-    if (!write_file_atomically(job.file.string(), to_json(results[missing[m]], job.fingerprint).dump() + "\n", error)) {
+    if (!write_file_atomically(files[missing[m]].string(), to_json(results[missing[m]], job.fingerprint).dump() + "\n", error)) {
       const std::lock_guard lock(error_mutex);
       write_error = error;
     }
@@ -305,31 +197,19 @@ int run_sweep(const SweepCommandOptions& opt) {
     return kExitBadInput;
   }
 
-  const bool plot = !opt.no_plot && have_gnuplot();
-  if (!opt.no_plot && !plot) std::cerr << "coba sweep: gnuplot not found (scripts/setup.sh installs gnuplot-nox): CSV and .gp script only\n";
   int code = kExitOk;
-  for (std::size_t i = 0; i < figures.size(); ++i) {
-    const sim::Figure& f = figures[i];
-    const fs::path csv = out / fmt::format("fig{}.csv", f.number);
-    const fs::path png = out / fmt::format("fig{}.png", f.number);
-    const fs::path script = out / fmt::format("fig{}.gp", f.number);
-    const fs::path partial = out / fmt::format("fig{}.png.part", f.number);
-    std::string error;
-    if (!write_file_atomically(csv.string(), figure_csv(f, jobs, results, i), error) || !write_file_atomically(script.string(), figure_script(f, csv, partial, all_zero(jobs, results, i)), error)) {
-      std::cerr << "coba sweep: " << error << '\n';
+  if (shard_output.files[0] != nullptr) {
+    // A shard writes its results for coba merge, no figures.
+    SweepShard shard{shard_arg->index, shard_arg->of, range, spec, results, {}};
+    for (const sim::PlannedRun& job : jobs) shard.fingerprints.push_back(job.fingerprint);
+    if (!finish_output(*shard_output.files[0], [&](std::ostream& o) { o << sweep_shard_to_json(shard).dump() << '\n'; })) {
       return kExitBadInput;
     }
-    std::cout << "csv: " << csv.string() << '\n';
-    if (!plot) continue;
-    // gnuplot draws into a partial file, renamed over the PNG once complete.
-    const bool drawn = run_gnuplot(script);
-    if (drawn) fs::rename(partial, png, ec);
-    if (!drawn || ec) {
-      std::cerr << "coba sweep: gnuplot failed on " << script.string() << (ec ? ": " + ec.message() : "") << '\n';
-      code = kExitNegative;
-      continue;
-    }
-    std::cout << "png: " << png.string() << '\n';
+    std::cout << "shard: " << opt.shard_file << " (" << shard_arg->index << '/' << shard_arg->of << ": runs [" << range.first << ", "
+              << range.last << ") of " << all_runs << ")\n";
+  } else {
+    code = write_sweep_figures(out, figures, jobs, results, opt.no_plot, "coba sweep");
+    if (code == kExitBadInput) return code;
   }
   std::cout << "seed: " << seed << "\nsteps: " << steps << "\nruns_total: " << stats.runs_total << "\nruns_reused: " << stats.runs_reused << "\nruns_computed: " << stats.runs_computed
             << "\nseconds: " << fmt::format("{:.1f}", stats.seconds) << '\n';
@@ -355,6 +235,10 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--jobs", opt->jobs, "Threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--no-plot", opt->no_plot, "Write the CSV and the gnuplot script, not the PNG");
   cmd->add_flag("--progress", opt->progress, "Show the progress bar even when stderr is not a terminal");
+  cmd->add_option("--shard", opt->shard,
+                  "K/N: compute only shard K of N of all the runs (contiguous, balanced), for coba merge; no figures "
+                  "(docs/distributed.md)");
+  cmd->add_option("--shard-file", opt->shard_file, "With --shard: write the shard's results here (JSON, for coba merge)");
   cmd->callback([opt, &exit_code] { exit_code = run_sweep(*opt); });
 }
 
