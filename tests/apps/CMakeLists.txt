@@ -25,3 +25,7 @@ target_compile_definitions(test_hostile_inputs PRIVATE COBA_EXE="$<TARGET_FILE:c
 add_dependencies(test_hostile_inputs coba)
 # run_app itself: exceptions that escape a command, as exit codes.
 coba_test(test_app SOURCES test_app.cpp DEPS coba_light_commands)
+# coba gap/sweep --shard and coba merge (docs/distributed.md); the shard format is tested in tests/study/.
+coba_test(test_shard_cli SOURCES test_shard_cli.cpp)
+target_compile_definitions(test_shard_cli PRIVATE COBA_EXE="$<TARGET_FILE:coba>")
+add_dependencies(test_shard_cli coba)

@@ -9,11 +9,14 @@
 #include <sstream>
 
 #include "common/run_command.hpp"
+#include "common/text.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using coba::testing::CommandRun;
+using coba::testing::contains;
+using coba::testing::slurp;
 
 CommandRun sweep(const std::string& args) {
   return coba::testing::run_command(std::string(COBA_EXE) + " sweep " + args, coba::testing::Stderr::Separate);
@@ -26,14 +29,7 @@ fs::path fresh(const std::string& name) {
   return dir;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-bool contains(const std::string& text, const std::string& needle) { return text.find(needle) != std::string::npos; }
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
