@@ -25,7 +25,7 @@ packages=(
   coinor-libcbc-dev coinor-libclp-dev coinor-libcgl-dev coinor-libosi-dev coinor-libcoinutils-dev
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  hyperfine python3-jsonschema gnuplot-nox
+  hyperfine python3-jsonschema gnuplot-nox parallel
   clang libclang-rt-14-dev
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis python3-distributed
 )

@@ -12,3 +12,10 @@ set_tests_properties(example_allocator_greedy PROPERTIES TIMEOUT 120)
 add_test(NAME docs_your_allocator COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_commands.py
   ${PROJECT_SOURCE_DIR}/docs/your-allocator.md $<TARGET_FILE_DIR:coba> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/your-allocator)
 set_tests_properties(docs_your_allocator PROPERTIES TIMEOUT 600 LABELS no-sanitize)
+
+# docs/distributed.md's Slurm (with a stand-in sbatch), GNU parallel and Dask
+# examples run as written, and their merged studies equal single runs (the
+# Release build only: the Dask example needs the Python package).
+add_test(NAME docs_distributed COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_distributed_doc.py
+  ${PROJECT_SOURCE_DIR}/docs/distributed.md $<TARGET_FILE_DIR:coba> ${PROJECT_BINARY_DIR}/python ${CMAKE_CURRENT_BINARY_DIR}/distributed)
+set_tests_properties(docs_distributed PROPERTIES TIMEOUT 300 LABELS no-sanitize)
