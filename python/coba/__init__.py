@@ -1,7 +1,8 @@
 """coba from Python: instances, allocations, the checker, the exact solver and
-the heuristics, the C++ doing the work (docs/python.md)."""
+the heuristics, temporal networks (coba.temporal) and the simulation
+(coba.sim), the C++ doing the work (docs/python.md)."""
 
-from coba._errors import InvalidInstance, ParseError
+from coba._errors import InvalidConfig, InvalidInstance, ParseError
 from coba._coba import (
     Allocation,
     Instance,
@@ -15,10 +16,12 @@ from coba._coba import (
     solve,
     verify,
 )
+from coba import sim, temporal
 
 __all__ = [
     "Allocation",
     "Instance",
+    "InvalidConfig",
     "InvalidInstance",
     "ParseError",
     "Problem",
@@ -28,6 +31,8 @@ __all__ = [
     "allocate",
     "generate",
     "generate_options",
+    "sim",
     "solve",
+    "temporal",
     "verify",
 ]

@@ -32,3 +32,21 @@ class InvalidInstance(ValueError):
 
 
 InvalidInstance.__module__ = "coba"
+
+
+class InvalidConfig(ValueError):
+    """A simulation config (coba.sim) whose values are out of range.
+
+    ``problems`` lists every problem (``.pointer``, a JSON pointer into the
+    config format, and ``.message``); ``source`` names the config ("<dict>",
+    "the default config" or a file). ``str(error)`` is what ``coba sim``
+    prints for it, a line per problem, without the ``coba sim: `` prefix.
+    """
+
+    def __init__(self, source, problems, context=""):
+        self.source = source
+        self.problems = list(problems)
+        super().__init__("\n".join(f"{source}: {context}at {p.describe()}" for p in self.problems))
+
+
+InvalidConfig.__module__ = "coba"

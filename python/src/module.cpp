@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "bindings.hpp"
 #include "coba/io/input.hpp"
 #include "coba/model/generate.hpp"
 #include "coba/model/indexed.hpp"
@@ -26,7 +27,30 @@
 namespace py = pybind11;
 using namespace coba;
 
+namespace coba::python {
+
+[[noreturn]] void raise_python(const char* name, const py::object& value) {
+  const py::object type = py::module_::import("coba._errors").attr(name);
+  PyErr_SetObject(type.ptr(), value.ptr());
+  throw py::error_already_set();
+}
+
+[[noreturn]] void raise_parse_error(const io::InputError& error) {
+  const py::object type = py::module_::import("coba._errors").attr("ParseError");
+  raise_python("ParseError", type(error.describe(), error.source, error.line, error.path, error.message));
+}
+
+py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+std::string json_dumps(const py::object& value) { return py::str(py::module_::import("json").attr("dumps")(value)); }
+
+}  // namespace coba::python
+
 namespace {
+
+using python::json_dumps;
+using python::json_loads;
+using python::raise_parse_error;
+using python::raise_python;
 
 /// An instance as Python sees it: immutable, with the problems found when it
 /// was read (the reader's and validate()'s), so validate() needs no re-read.
@@ -50,24 +74,10 @@ struct PyResult {
   double seconds = 0.0;
 };
 
-[[noreturn]] void raise_python(const char* name, const py::object& value) {
-  const py::object type = py::module_::import("coba._errors").attr(name);
-  PyErr_SetObject(type.ptr(), value.ptr());
-  throw py::error_already_set();
-}
-
-[[noreturn]] void raise_parse_error(const io::InputError& error) {
-  const py::object type = py::module_::import("coba._errors").attr("ParseError");
-  raise_python("ParseError", type(error.describe(), error.source, error.line, error.path, error.message));
-}
-
 [[noreturn]] void raise_invalid(const PyInstance& instance) {
   const py::object type = py::module_::import("coba._errors").attr("InvalidInstance");
   raise_python("InvalidInstance", type(py::cast(instance.problems)));
 }
-
-py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
-std::string json_dumps(const py::object& value) { return py::str(py::module_::import("json").attr("dumps")(value)); }
 
 PyInstance instance_from_load(model::LoadResult loaded) {
   if (!loaded.error.empty()) raise_parse_error(loaded.error);
@@ -350,4 +360,9 @@ PYBIND11_MODULE(_coba, m) {
         "A heuristic allocator: status allocated | no-allocation (reason says why).");
   m.def("generate", &generate, py::arg("seed"), "A random valid instance (docs/gap-study.md's generator options).");
   m.def("generate_options", &generate_option_names, "The names generate() accepts as keyword options.");
+
+  py::module_ temporal = m.def_submodule("temporal", "Qualitative temporal networks: path consistency, search, proofs");
+  python::register_temporal(temporal);
+  py::module_ sim = m.def_submodule("sim", "The disaster-response simulation and the runs of the paper's sweeps");
+  python::register_sim(sim);
 }

@@ -183,9 +183,7 @@ class GqrReader {
     for (; t < rel_tokens.size() && rel_tokens[t] != ")"; ++t) {
       const auto basic = parse_basic(pair, rel_tokens[t]);
       if (!basic) {
-        std::string names;
-        for (int b = 0; b < basic_count(pair); ++b) names += std::string(b ? " " : "") + std::string(basic_name(pair, b));
-        fail("unknown relation \"" + std::string(rel_tokens[t]) + "\" between " + kind(pair) + "; expected one of: " + names);
+        fail(unknown_relation_message(pair, rel_tokens[t]));
         return false;
       }
       rel |= Relation::basic(*basic);
@@ -201,12 +199,6 @@ class GqrReader {
     current_.constraints.push_back({i, j, rel});
     seen_constraint_ = true;
     return true;
-  }
-
-  static std::string kind(SortPair pair) {
-    static constexpr const char* kKinds[] = {"two intervals", "an interval and a point", "a point and an interval",
-                                             "two points"};
-    return kKinds[pair.index()];
   }
 
   std::istream& in_;

@@ -48,6 +48,14 @@ std::optional<int> parse_basic(SortPair pair, std::string_view name) {
   return std::nullopt;
 }
 
+std::string unknown_relation_message(SortPair pair, std::string_view name) {
+  static constexpr const char* kKinds[] = {"two intervals", "an interval and a point", "a point and an interval",
+                                           "two points"};
+  std::string names;
+  for (int b = 0; b < basic_count(pair); ++b) names += std::string(b ? " " : "") + std::string(basic_name(pair, b));
+  return "unknown relation \"" + std::string(name) + "\" between " + kKinds[pair.index()] + "; expected one of: " + names;
+}
+
 std::string relation_names(Relation rel, SortPair pair) {
   std::string out;
   for (int k = 0; k < basic_count(pair); ++k) {

@@ -97,6 +97,10 @@ inline constexpr Relation kUniversal = Relation::universal(kIntervalInterval);
 /// canonical names, accepts "b"/"bi" for "<"/">" and "eq" for "=".
 [[nodiscard]] std::optional<int> parse_basic(SortPair pair, std::string_view name);
 
+/// What readers say of a name parse_basic does not know: "unknown relation
+/// \"x\" between two intervals; expected one of: = < > d ...".
+[[nodiscard]] std::string unknown_relation_message(SortPair pair, std::string_view name);
+
 /// "( < m o )": the basic relations of `rel` in bit order, GQR style.
 [[nodiscard]] std::string format_relation(Relation rel, SortPair pair);
 

@@ -1,0 +1,252 @@
+// coba._coba.sim (docs/python.md "coba.sim"): thin bindings over sim/ — one
+// run of the simulation (`coba sim --json`'s numbers) and the building blocks
+// of a sweep (`coba sweep`): a figure's points, its runs, one run's result as
+// its result file holds it. Configs cross as dicts (the JSON of docs/sim.md),
+// so that everything here pickles for a distributed runner.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "coba/sim/config.hpp"
+#include "coba/sim/simulation.hpp"
+#include "coba/sim/sweep.hpp"
+
+namespace py = pybind11;
+
+namespace coba::python {
+namespace {
+
+[[noreturn]] void raise_invalid_config(const std::string& source, const std::vector<model::Problem>& problems,
+                                       const std::string& context = "") {
+  const py::object type = py::module_::import("coba._errors").attr("InvalidConfig");
+  raise_python("InvalidConfig", type(source, py::cast(problems), context));
+}
+
+/// A config given from Python: None (Table 1's defaults) or a dict of the
+/// config format, read by `coba sim --config`'s reader. `source` names it in
+/// messages as the CLI does.
+sim::SimConfig config_from(const py::object& config, std::string& source) {
+  if (config.is_none()) {
+    source = "the default config";
+    return sim::SimConfig{};
+  }
+  if (!py::isinstance<py::dict>(config)) {
+    throw py::type_error("a config is a dict (docs/sim.md) or None (Table 1), not " +
+                         std::string(py::str(py::type::of(config).attr("__name__"))));
+  }
+  source = "<dict>";
+  const std::string text = json_dumps(config);
+  sim::ConfigRead read;
+  {
+    py::gil_scoped_release release;
+    read = sim::parse_config(text, source);
+  }
+  if (!read.error.empty()) raise_parse_error(read.error);
+  if (!read.problems.empty()) raise_invalid_config(source, read.problems);
+  return read.config;
+}
+
+py::object config_dict(const sim::SimConfig& config) { return json_loads(sim::write_config(config)); }
+
+std::int64_t checked_steps(long long steps) {
+  if (steps < 0 || steps > sim::kMaxSteps) {
+    throw py::value_error("steps must be between 0 and " + std::to_string(sim::kMaxSteps) + ", found " + std::to_string(steps));
+  }
+  return steps;
+}
+
+sim::Approach checked_approach(const std::string& text) {
+  sim::Approach approach = sim::Approach::Coba;
+  if (!sim::parse_approach(text, approach)) throw py::value_error("approach: expected coba, traderbots or cobos, not \"" + text + "\"");
+  return approach;
+}
+
+/// A statistic as `coba sim --json` writes it: counters as ints, means as floats.
+py::object stat_value(double value) {
+  if (std::abs(value) < 0x1.0p53 && value == std::trunc(value)) return py::int_(static_cast<std::int64_t>(value));
+  return py::float_(value);
+}
+
+py::dict run(const py::object& config_arg, std::optional<std::uint64_t> seed, std::optional<long long> steps,
+             std::optional<std::string> approach) {
+  std::string source;
+  sim::SimConfig config = config_from(config_arg, source);
+  // The overrides of `coba sim --seed --steps --approach`, then its check.
+  if (seed) config.seed = *seed;
+  if (steps) config.steps = checked_steps(*steps);
+  if (approach) config.approach = checked_approach(*approach);
+  if (const auto problems = sim::validate(config); !problems.empty()) raise_invalid_config(source, problems);
+  sim::RunResult result;
+  {
+    py::gil_scoped_release release;
+    result = sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = false});
+  }
+  py::dict stats;
+  for (const auto& [name, value] : sim::stat_items(result)) stats[py::str(name)] = stat_value(value);
+  py::dict out;
+  out["approach"] = sim::to_string(config.approach);
+  out["seed"] = result.seed;
+  out["stats"] = stats;
+  return out;
+}
+
+/// A sweep's base: the config with the steps that will run (`coba sweep`
+/// validates the points with them: λ × steps bounds the sites).
+struct SweepBase {
+  sim::SimConfig config;
+  std::string source;
+  std::int64_t steps = 0;
+  std::uint64_t seed = 0;
+};
+
+SweepBase sweep_base(const py::object& config, std::optional<long long> steps, std::optional<std::uint64_t> seed) {
+  SweepBase base;
+  base.config = config_from(config, base.source);
+  base.steps = steps ? checked_steps(*steps) : base.config.steps;
+  base.seed = seed.value_or(base.config.seed);
+  base.config.steps = base.steps;
+  return base;
+}
+
+/// make_figure, every point validated as `coba sweep` does.
+sim::Figure figure_of(long long number, const SweepBase& base) {
+  std::optional<sim::Figure> f;
+  if (number >= 0 && number <= 100) {
+    py::gil_scoped_release release;
+    f = sim::make_figure(static_cast<int>(number), base.config);
+  }
+  if (!f) throw py::value_error("figure: expected 5, 6, 7, 8 or 9, not " + std::to_string(number));
+  for (const sim::SweepPoint& p : f->points) {
+    if (const auto problems = sim::validate(p.config); !problems.empty()) {
+      raise_invalid_config(base.source, problems, "figure " + std::to_string(number) + ", point " + p.label + ": ");
+    }
+  }
+  return std::move(*f);
+}
+
+py::list approach_names(const sim::Figure& f) {
+  py::list out;
+  for (const sim::Approach a : f.approaches) out.append(sim::to_string(a));
+  return out;
+}
+
+py::dict figure(long long number, const py::object& config) {
+  const SweepBase base = sweep_base(config, std::nullopt, std::nullopt);
+  const sim::Figure f = figure_of(number, base);
+  py::list points;
+  for (const sim::SweepPoint& p : f.points) {
+    py::dict d;
+    d["label"] = p.label;
+    d["x"] = p.x;
+    d["social_entropy"] = p.social_entropy;
+    d["config"] = config_dict(p.config);
+    points.append(d);
+  }
+  py::dict out;
+  out["number"] = f.number;
+  out["parameter"] = f.parameter;
+  out["title"] = f.title;
+  out["points"] = points;
+  out["approaches"] = approach_names(f);
+  return out;
+}
+
+int checked_runs(long long runs) {
+  if (runs < 1 || runs > sim::kMaxSweepRuns) {
+    throw py::value_error("runs must be between 1 and " + std::to_string(sim::kMaxSweepRuns) + ", found " + std::to_string(runs));
+  }
+  return static_cast<int>(runs);
+}
+
+py::list sweep_runs(long long number, long long runs, const py::object& config) {
+  const int count = checked_runs(runs);
+  const sim::Figure f = figure_of(number, sweep_base(config, std::nullopt, std::nullopt));
+  py::list out;
+  for (const sim::SweepRun& r : sim::sweep_runs(f, count)) {
+    py::dict d;
+    d["point"] = r.point;
+    d["run"] = r.run;
+    d["approach"] = sim::to_string(r.approach);
+    out.append(d);
+  }
+  return out;
+}
+
+py::dict sweep_run(long long number, long long point, long long run_index, const std::string& approach_name,
+                   std::optional<long long> steps, std::optional<std::uint64_t> seed, const py::object& config) {
+  const SweepBase base = sweep_base(config, steps, seed);
+  const sim::Figure f = figure_of(number, base);
+  if (point < 0 || point >= static_cast<long long>(f.points.size())) {
+    throw py::index_error("point " + std::to_string(point) + " is out of range: figure " + std::to_string(number) + " has points 0.." +
+                          std::to_string(f.points.size() - 1));
+  }
+  if (run_index < 0 || run_index >= sim::kMaxSweepRuns) {
+    throw py::index_error("run " + std::to_string(run_index) + " is out of range: 0.." + std::to_string(sim::kMaxSweepRuns - 1));
+  }
+  const sim::Approach approach = checked_approach(approach_name);
+  bool compared = false;
+  for (const sim::Approach a : f.approaches) compared |= a == approach;
+  if (!compared) {
+    throw py::value_error("figure " + std::to_string(number) + " does not run " + approach_name + " (its approaches: " +
+                          std::string(py::str(py::str(", ").attr("join")(approach_names(f)))) + ")");
+  }
+  const sim::SweepRun r{static_cast<std::size_t>(point), static_cast<int>(run_index), approach};
+  sim::SweepRunResult result;
+  std::string fingerprint;
+  {
+    py::gil_scoped_release release;
+    result = sim::run_sweep_point(f, r, base.steps, base.seed);
+    fingerprint = sim::run_fingerprint(f, r, base.steps, base.seed);
+  }
+  // The members of the run's result file (`coba sweep`'s figN/runs/*.json).
+  py::dict out;
+  out["format"] = "coba-sweep-run 1";
+  out["fingerprint"] = fingerprint;
+  out["nct"] = result.nct;
+  out["nft"] = result.nft;
+  out["sites_issued"] = result.sites_issued;
+  out["sites_discovered"] = result.sites_discovered;
+  out["auctions_candidate_absent"] = result.auctions_candidate_absent;
+  out["indirect_awards"] = result.indirect_awards;
+  out["mean_subnetworks"] = result.mean_subnetworks;
+  return out;
+}
+
+py::object load_config(const std::string& path) {
+  sim::ConfigRead read;
+  {
+    py::gil_scoped_release release;
+    read = sim::read_config_file(path);
+  }
+  if (!read.error.empty()) raise_parse_error(read.error);
+  if (!read.problems.empty()) raise_invalid_config(read.error.source, read.problems);
+  return config_dict(read.config);
+}
+
+}  // namespace
+
+void register_sim(py::module_& m) {
+  m.def("run", &run, py::arg("config") = py::none(), py::arg("seed") = py::none(), py::kw_only(), py::arg("steps") = py::none(),
+        py::arg("approach") = py::none(),
+        "One run (`coba sim --json`): {'approach', 'seed', 'stats'}; seed, steps and approach override the config's run.");
+  m.def("table1", [] { return config_dict(sim::SimConfig{}); }, "Table 1's config (the defaults) as a dict, every member.");
+  m.def("load_config", &load_config, py::arg("path"), "A config file over Table 1's defaults, as a dict (every member).");
+  m.def("figures", [] { return std::vector<int>(sim::kFigureNumbers.begin(), sim::kFigureNumbers.end()); },
+        "The figures a sweep knows.");
+  m.def("figure", &figure, py::arg("number"), py::arg("config") = py::none(),
+        "A figure of the paper's §5.1 over a base config: its parameter, points (each with its config) and approaches.");
+  m.def("sweep_runs", &sweep_runs, py::arg("figure"), py::arg("runs"), py::arg("config") = py::none(),
+        "Every run of a figure, point-major, then approach, then run index: {'point', 'run', 'approach'}.");
+  m.def("sweep_run", &sweep_run, py::arg("figure"), py::arg("point"), py::arg("run"), py::arg("approach"),
+        py::arg("steps") = py::none(), py::arg("seed") = py::none(), py::arg("config") = py::none(),
+        "One run of a sweep (seed + run): the members of its `coba sweep` result file, fingerprint included.");
+}
+
+}  // namespace coba::python
