@@ -246,10 +246,9 @@ def test_generate_equals_coba_temporal_gen():
 
 def test_a_limit_stops_the_search():
     net = temporal.Network.load(str(EXAMPLE))[-1]  # nebel-n60: needs search
-    result = temporal.solve(net, node_limit=1, local_search=False)
-    assert result.status in ("limit", "consistent", "inconsistent")
-    if result.status == "limit":
-        assert result.reason and result.scenario is None and result.endpoints is None
+    result = temporal.solve(net, node_limit=1, local_search=False, certificate=True)
+    assert result.status == "limit" and result.reason == "node limit reached"
+    assert result.scenario is None and result.endpoints is None and result.certificate is None
 
 
 # --- every error path ---
