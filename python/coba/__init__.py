@@ -1,10 +1,11 @@
 """coba from Python: instances, allocations, the checker, the exact solver,
-the heuristics and the gap study, the C++ doing the work (docs/python.md)."""
+the heuristics and the gap study, temporal networks (coba.temporal) and the
+simulation (coba.sim), the C++ doing the work (docs/python.md)."""
 
 import os as _os
 
 from coba import _coba
-from coba._errors import InvalidInstance, NoAllocation, ParseError
+from coba._errors import InvalidConfig, InvalidInstance, NoAllocation, ParseError
 from coba._files import write_text_atomically as _write_text_atomically
 from coba._coba import (
     Allocation,
@@ -26,6 +27,7 @@ from coba._coba import (
     generate_options,
     verify,
 )
+from coba import sim, temporal
 
 
 def solve(instance, backend="bb", time_limit=None, proof=None, node_limit=None):
@@ -72,6 +74,7 @@ __all__ = [
     "GapStudy",
     "GapSummary",
     "Instance",
+    "InvalidConfig",
     "InvalidInstance",
     "Misbehaviour",
     "NoAllocation",
@@ -88,6 +91,8 @@ __all__ = [
     "generate",
     "generate_options",
     "proof_check",
+    "sim",
     "solve",
+    "temporal",
     "verify",
 ]

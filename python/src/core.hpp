@@ -58,7 +58,12 @@ model::GenerateOptions generate_options_from(std::uint64_t seed, const py::dict&
 std::vector<std::string> generate_option_names();
 
 /// The binding files' registration functions, called by PYBIND11_MODULE.
+/// coba._coba's gap study (python/src/study.cpp).
 void register_study(py::module_& m);
+/// coba._coba.temporal (python/src/temporal.cpp): networks, pc, solve, proofs.
+void register_temporal(py::module_& m);
+/// coba._coba.sim (python/src/sim.cpp): the simulation and the sweep's runs.
+void register_sim(py::module_& m);
 
 /// Runs work(stop) on a thread of its own, the GIL released, and returns what
 /// it returns (rethrowing what it throws). Meanwhile the calling thread, which

@@ -34,6 +34,7 @@
 using namespace coba;
 using namespace coba::python;
 
+
 namespace {
 
 /// How one run of a method ended, for solve() and allocate().
@@ -387,4 +388,9 @@ PYBIND11_MODULE(_coba, m) {
         "A heuristic allocator: status allocated | no-allocation (reason says why).");
   m.def("generate", &generate, py::arg("seed"), "A random valid instance (docs/gap-study.md's generator options).");
   m.def("generate_options", &generate_option_names, "The names generate() accepts as keyword options.");
+
+  py::module_ temporal = m.def_submodule("temporal", "Qualitative temporal networks: path consistency, search, proofs");
+  python::register_temporal(temporal);
+  py::module_ sim = m.def_submodule("sim", "The disaster-response simulation and the runs of the paper's sweeps");
+  python::register_sim(sim);
 }
