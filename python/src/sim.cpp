@@ -83,11 +83,10 @@ py::dict run(const py::object& config_arg, std::optional<std::uint64_t> seed, st
   if (steps) config.steps = checked_steps(*steps);
   if (approach) config.approach = checked_approach(*approach);
   if (const auto problems = sim::validate(config); !problems.empty()) raise_invalid_config(source, problems);
-  sim::RunResult result;
-  {
-    py::gil_scoped_release release;
-    result = sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = false});
-  }
+  // Off the Python thread, so that Ctrl-C ends the run (after its step).
+  const sim::RunResult result = run_interruptible([&](const std::atomic<bool>& stop) {
+    return sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = false, .stop = &stop});
+  });
   py::dict stats;
   for (const auto& [name, value] : sim::stat_items(result)) stats[py::str(name)] = stat_value(value);
   py::dict out;

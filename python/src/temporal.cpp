@@ -272,10 +272,11 @@ temporal::SolveOptions solve_options(const SolveArgs& a) {
   return options;
 }
 
-PyTemporalResult run_solve(const Network& input, const SolveArgs& args) {
-  const temporal::SolveOptions options = solve_options(args);
+/// The search of run_solve(), off the Python thread: it ends early once `stop` is set.
+PyTemporalResult solve_network(const Network& input, const SolveArgs& args, const std::atomic<bool>& stop) {
+  temporal::SolveOptions options = solve_options(args);
+  options.stop = &stop;
   PyTemporalResult out;
-  py::gil_scoped_release release;
   // As `coba temporal solve --proof`: the writer follows the one search.
   std::unique_ptr<temporal::ProofWriter> writer;
   if (args.certificate) writer = std::make_unique<temporal::ProofWriter>(input);
@@ -303,6 +304,11 @@ PyTemporalResult run_solve(const Network& input, const SolveArgs& args) {
   }
   if (writer && out.status != "limit") out.certificate = proof.str();
   return out;
+}
+
+/// Honours Ctrl-C (run_interruptible): the search sees the stop flag.
+PyTemporalResult run_solve(const Network& input, const SolveArgs& args) {
+  return run_interruptible([&](const std::atomic<bool>& stop) { return solve_network(input, args, stop); });
 }
 
 py::dict stats_dict(const temporal::SolveStats& s) {

@@ -61,6 +61,8 @@ RunResult run_simulation(const SimConfig& config, const RunOptions& options) {
     world.begin_step(result.trace);
     coordinator.step(world, result.trace);
     world.end_step(result.trace);
+    result.steps = t + 1;
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) break;
   }
   result.stats = world.stats();
   result.coordination = coordinator.stats();

@@ -568,6 +568,10 @@ bool Search::limit_reached(SolveResult& result) {
     result.reason = "time limit reached";
     return true;
   }
+  if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
+    result.reason = "stopped";
+    return true;
+  }
   return false;
 }
 

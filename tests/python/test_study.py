@@ -286,6 +286,23 @@ def test_ctrl_c_ends_a_gap_study():
     assert time.monotonic() - start < 10
 
 
+def test_ctrl_c_ends_a_temporal_solve():
+    network = coba.temporal.generate(1500, degree=11, seed=3)  # not solved within 3 s
+    start = time.monotonic()
+    interrupt_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        coba.temporal.solve(network)
+    assert time.monotonic() - start < 10
+
+
+def test_ctrl_c_ends_a_simulation():
+    start = time.monotonic()
+    interrupt_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        coba.sim.run(steps=10**6)  # about a minute without the interrupt
+    assert time.monotonic() - start < 10
+
+
 # --- coba.testing ---
 
 @PROPERTY

@@ -1,6 +1,7 @@
 // One run of the simulation, and many runs in parallel (one seed each).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -18,11 +19,15 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::int64_t steps = 100000;
   bool trace = false;  ///< record every event (RunResult::trace)
+  /// The run ends after the step in which *stop becomes true (a caller's
+  /// interrupt; RunResult::steps says how far it got). nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// The outcome of one run. Invariant: stats.nct + stats.nft <= stats.sites_issued.
 struct RunResult {
   std::uint64_t seed = 0;
+  std::int64_t steps = 0;  ///< steps run: RunOptions::steps unless stopped
   WorldStats stats;
   CoordinationStats coordination;
   Trace trace;

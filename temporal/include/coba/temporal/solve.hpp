@@ -83,6 +83,9 @@ class CorePool {
 struct SolveOptions {
   std::uint64_t node_limit = 0;  ///< 0: none. Nodes are split decisions.
   double time_limit_s = 0.0;     ///< 0: none.
+  /// The search stops, as at its time limit ("stopped"), once *stop is true
+  /// (a caller's interrupt); it outlives the call. nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
   /// Split every remaining edge into basic relations instead of realising the
   /// ORD-Horn closure directly (slow; tests compare the two).
   bool realise_by_splitting_only = false;
