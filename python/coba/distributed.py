@@ -27,6 +27,7 @@ import math
 import os
 
 import coba
+import coba.sim
 from coba import _coba
 
 __all__ = ["gap_study", "local_client", "sweep"]
@@ -92,12 +93,19 @@ def gap_study(client=None, count=100, seed=1, methods=DEFAULT_METHODS, *, chunk=
     return study
 
 
-def sweep(client=None, figures=(5,), runs=20, *, steps=None, seed=None, config=None):
-    """The runs of ``coba sweep`` on a Dask cluster, one task per run, merged
-    into what ``coba sweep`` writes: a dict per figure with its CSV text and
-    the results of every run (the same whatever the workers)."""
-    sweep_runs = coba.sim.sweep_tasks(figures, runs, steps=steps, seed=seed, config=config)
+def sweep(client=None, figures=(5,), runs=20, *, steps=None, seed=None, config=None, out=None):
+    """``coba.sim.sweep`` on a Dask cluster, one task per run (in the order of
+    ``coba.sim.sweep_plan``): ``{figure: {"csv", "gnuplot"}}``, written to
+    ``out`` when given — the files of ``coba sweep --out``, whatever the
+    workers (every run is a pure function of its figure, point, approach,
+    run index, steps and seed)."""
+    figures = list(figures)
+    plan = coba.sim.sweep_plan(figures, runs, steps=steps, seed=seed, config=config)  # checks every argument
     with _client_or_local(client) as dask:
-        futures = [dask.submit(coba.sim.run_sweep_task, task, pure=False) for task in sweep_runs]
+        futures = [dask.submit(coba.sim.run_planned, task, steps, seed, config, pure=False) for task in plan]
         results = dask.gather(futures)
-    return coba.sim.sweep_figures(sweep_runs, results)
+    folder = "" if out is None else os.fspath(out)
+    files = coba.sim.sweep_figures(figures, runs, results, steps=steps, seed=seed, config=config, folder=folder)
+    if out is not None:
+        coba.sim.write_figures(files, out)
+    return files

@@ -17,12 +17,54 @@ dict, so all of it pickles for a distributed runner:
   steps=None, seed=None, config=None)`` — one of them: the members of its
   ``coba sweep`` result file (``figN/runs/p<point>-<approach>-r<run>.json``),
   its fingerprint included.
+- ``sweep_plan(figures, runs, *, steps=None, seed=None, config=None)`` —
+  every run of a sweep of several figures in ``coba sweep``'s order, with
+  figure, point, run, approach and fingerprint; ``sweep_figures(figures,
+  runs, results, ...)`` — each figure's CSV and gnuplot script from the
+  results of those runs (in plan order): the files ``coba sweep --out``
+  writes. ``sweep(figures, runs, ...)`` runs a whole sweep in this process;
+  ``coba.distributed.sweep`` runs it on Dask, with the same result.
 
 A config that cannot be read raises ``coba.ParseError``; values out of range
 raise ``coba.InvalidConfig`` with the messages ``coba sim`` prints (JSON
 pointers); other bad arguments ``ValueError`` or ``IndexError``.
 """
 
-from coba._coba.sim import figure, figures, load_config, run, sweep_run, sweep_runs, table1
+import os
 
-__all__ = ["figure", "figures", "load_config", "run", "sweep_run", "sweep_runs", "table1"]
+from coba._coba.sim import (figure, figures, load_config, run, sweep_figures, sweep_plan, sweep_run, sweep_runs,
+                            table1)
+from coba._files import write_text_atomically
+
+__all__ = ["figure", "figures", "load_config", "run", "run_planned", "sweep", "sweep_figures", "sweep_plan", "sweep_run",
+           "sweep_runs", "table1", "write_figures"]
+
+
+def run_planned(task, steps=None, seed=None, config=None):
+    """One run of sweep_plan() (its dict): the members of its result file."""
+    return sweep_run(task["figure"], task["point"], task["run"], task["approach"], steps=steps, seed=seed, config=config)
+
+
+def write_figures(files, out):
+    """Writes each figure's figN.csv and figN.gp into the folder `out`
+    (created if missing), atomically, as ``coba sweep --out`` does."""
+    os.makedirs(out, exist_ok=True)
+    for number, f in files.items():
+        write_text_atomically(os.path.join(out, f"fig{number}.csv"), f["csv"])
+        write_text_atomically(os.path.join(out, f"fig{number}.gp"), f["gnuplot"])
+
+
+def sweep(figures=(5,), runs=20, *, steps=None, seed=None, config=None, out=None):
+    """A sweep (``coba sweep --figure ... --runs ...``) in this process, one run
+    after another: ``{figure: {"csv": text, "gnuplot": text}}``, also written
+    to the folder ``out`` (figN.csv, figN.gp; draw a PNG with ``gnuplot
+    figN.gp``) when given. The CSVs are those of ``coba sweep`` for the same
+    figures, runs, steps, seed and config."""
+    figures = list(figures)
+    plan = sweep_plan(figures, runs, steps=steps, seed=seed, config=config)
+    results = [run_planned(task, steps, seed, config) for task in plan]
+    files = sweep_figures(figures, runs, results, steps=steps, seed=seed, config=config,
+                           folder="" if out is None else os.fspath(out))
+    if out is not None:
+        write_figures(files, out)
+    return files

@@ -17,6 +17,7 @@
 #include "coba/sim/config.hpp"
 #include "coba/sim/simulation.hpp"
 #include "coba/sim/sweep.hpp"
+#include "coba/sim/sweep_report.hpp"
 
 namespace py = pybind11;
 
@@ -218,6 +219,89 @@ py::dict sweep_run(long long number, long long point, long long run_index, const
   return out;
 }
 
+/// The figures of a sweep, validated as `coba sweep` validates them.
+std::vector<sim::Figure> figures_of(const std::vector<long long>& numbers, const SweepBase& base) {
+  if (numbers.empty()) throw py::value_error("figures: give at least one figure");
+  std::vector<sim::Figure> out;
+  for (const long long n : numbers) {
+    for (const sim::Figure& f : out) {
+      if (f.number == n) throw py::value_error("figures: figure " + std::to_string(n) + " is given twice");
+    }
+    out.push_back(figure_of(n, base));
+  }
+  return out;
+}
+
+/// Every run of a sweep of several figures, in the order `coba sweep` keeps
+/// (and shards) them: figure, point, approach, run.
+py::list sweep_plan(const std::vector<long long>& numbers, long long runs, std::optional<long long> steps,
+                    std::optional<std::uint64_t> seed, const py::object& config) {
+  const SweepBase base = sweep_base(config, steps, seed);
+  const std::vector<sim::Figure> figs = figures_of(numbers, base);
+  const std::vector<sim::PlannedRun> plan = sim::plan_sweep(figs, checked_runs(runs), base.steps, base.seed);
+  py::list out;
+  for (const sim::PlannedRun& p : plan) {
+    py::dict d;
+    d["figure"] = figs[p.figure].number;
+    d["point"] = p.run.point;
+    d["run"] = p.run.run;
+    d["approach"] = sim::to_string(p.run.approach);
+    d["fingerprint"] = p.fingerprint;
+    out.append(d);
+  }
+  return out;
+}
+
+std::int64_t result_integer(const py::dict& d, const char* name, std::size_t k) {
+  if (!d.contains(name) || !py::isinstance<py::int_>(d[name])) {
+    throw py::value_error("results[" + std::to_string(k) + "]: expected an integer " + name);
+  }
+  return d[name].cast<std::int64_t>();
+}
+
+/// The files of each figure (CSV, gnuplot script) from the results of every
+/// run of sweep_plan(), in its order: what `coba sweep --out FOLDER` writes
+/// as FOLDER/figN.csv and FOLDER/figN.gp.
+py::dict sweep_figures(const std::vector<long long>& numbers, long long runs, const std::vector<py::dict>& results,
+                       std::optional<long long> steps, std::optional<std::uint64_t> seed, const py::object& config,
+                       const std::string& folder) {
+  const SweepBase base = sweep_base(config, steps, seed);
+  const std::vector<sim::Figure> figs = figures_of(numbers, base);
+  const std::vector<sim::PlannedRun> plan = sim::plan_sweep(figs, checked_runs(runs), base.steps, base.seed);
+  if (results.size() != plan.size()) {
+    throw py::value_error("results: expected " + std::to_string(plan.size()) + " (one per run of the plan), got " +
+                          std::to_string(results.size()));
+  }
+  std::vector<sim::SweepRunResult> values;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const py::dict& d = results[k];
+    if (!d.contains("fingerprint") || py::str(d["fingerprint"]).cast<std::string>() != plan[k].fingerprint) {
+      throw py::value_error("results[" + std::to_string(k) + "]: not the result of run " + std::to_string(k) +
+                            " of this sweep (its fingerprint differs)");
+    }
+    sim::SweepRunResult r;
+    r.nct = result_integer(d, "nct", k);
+    r.nft = result_integer(d, "nft", k);
+    r.sites_issued = result_integer(d, "sites_issued", k);
+    r.sites_discovered = result_integer(d, "sites_discovered", k);
+    r.auctions_candidate_absent = result_integer(d, "auctions_candidate_absent", k);
+    r.indirect_awards = result_integer(d, "indirect_awards", k);
+    if (!d.contains("mean_subnetworks")) throw py::value_error("results[" + std::to_string(k) + "]: expected mean_subnetworks");
+    r.mean_subnetworks = d["mean_subnetworks"].cast<double>();
+    values.push_back(r);
+  }
+  py::dict out;
+  for (std::size_t i = 0; i < figs.size(); ++i) {
+    const std::string stem = (folder.empty() ? std::string() : folder + "/") + "fig" + std::to_string(figs[i].number);
+    const sim::FigureFiles files = sim::figure_files(figs[i], i, plan, values, stem + ".csv", stem + ".png");
+    py::dict f;
+    f["csv"] = files.csv;
+    f["gnuplot"] = files.script;
+    out[py::int_(figs[i].number)] = f;
+  }
+  return out;
+}
+
 py::object load_config(const std::string& path) {
   sim::ConfigRead read;
   {
@@ -241,6 +325,12 @@ void register_sim(py::module_& m) {
         "The figures a sweep knows.");
   m.def("figure", &figure, py::arg("number"), py::arg("config") = py::none(),
         "A figure of the paper's §5.1 over a base config: its parameter, points (each with its config) and approaches.");
+  m.def("sweep_plan", &sweep_plan, py::arg("figures"), py::arg("runs"), py::kw_only(), py::arg("steps") = py::none(),
+        py::arg("seed") = py::none(), py::arg("config") = py::none(),
+        "Every run of a sweep of several figures, in coba sweep's order, with its fingerprint.");
+  m.def("sweep_figures", &sweep_figures, py::arg("figures"), py::arg("runs"), py::arg("results"), py::kw_only(),
+        py::arg("steps") = py::none(), py::arg("seed") = py::none(), py::arg("config") = py::none(), py::arg("folder") = "",
+        "Each figure's CSV and gnuplot script from the results of sweep_plan()'s runs (coba sweep's files).");
   m.def("sweep_runs", &sweep_runs, py::arg("figure"), py::arg("runs"), py::arg("config") = py::none(),
         "Every run of a figure, point-major, then approach, then run index: {'point', 'run', 'approach'}.");
   m.def("sweep_run", &sweep_run, py::arg("figure"), py::arg("point"), py::arg("run"), py::arg("approach"),

@@ -1,5 +1,6 @@
 """What the tests of the package share: the source tree and the `coba`
-command they compare against (CTest sets COBA_EXE and COBA_SOURCE_DIR)."""
+command they compare against (CTest sets COBA_EXE and COBA_SOURCE_DIR), and
+the CSV of a study without its one timing column."""
 
 import os
 import pathlib
@@ -8,6 +9,7 @@ import subprocess
 import pytest
 
 ROOT = pathlib.Path(os.environ.get("COBA_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+EXAMPLES = ROOT / "data" / "examples"
 
 
 def coba_exe():
@@ -23,3 +25,9 @@ def cli(*args, check=True):
     if check:
         assert run.returncode == 0, run.stderr
     return run
+
+
+def without_seconds(csv):
+    """The CSV's lines without `seconds`, its last column: the rest is the same
+    for the same instances and options."""
+    return [line.rsplit(",", 1)[0] for line in csv.splitlines()]

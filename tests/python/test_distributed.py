@@ -14,7 +14,7 @@ import time
 import pytest
 
 import coba
-from support import EXAMPLES, coba_exe, without_seconds
+from command import EXAMPLES, coba_exe, without_seconds
 import coba.distributed as cd
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -112,3 +112,12 @@ def test_a_worker_killed_partway_changes_nothing():
         killer.join()
     assert killed, "the study ended before a worker could be killed"
     assert without_seconds(study.csv()) == without_seconds(single.csv())
+
+
+def test_a_sweep_on_the_workers_equals_coba_sweep(client, tmp_path):
+    run = subprocess.run([coba_exe(), "sweep", "--figure", "9", "--runs", "2", "--steps", "1500", "--out",
+                          str(tmp_path / "cli"), "--no-plot"], capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stderr
+    files = cd.sweep(client, figures=[9], runs=2, steps=1500, out=tmp_path / "dask")
+    assert files[9]["csv"] == (tmp_path / "cli" / "fig9.csv").read_text()
+    assert (tmp_path / "dask" / "fig9.csv").read_text() == files[9]["csv"]

@@ -154,3 +154,29 @@ def test_a_point_out_of_range_names_it_as_coba_sweep_does(tmp_path):
         sim.sweep_run(6, 0, 0, "coba", steps=10**9)
     assert caught.value.source == "the default config"
     assert run.stderr.strip() == "coba sweep: " + str(caught.value).splitlines()[0]
+
+
+def test_sweep_equals_coba_sweep(tmp_path):
+    cli("sweep", "--figure", "6,9", "--runs", "2", "--steps", "1500", "--out", tmp_path / "cli", "--no-plot")
+    files = sim.sweep((6, 9), 2, steps=1500, out=tmp_path / "py")
+    for number in (6, 9):
+        expected = (tmp_path / "cli" / f"fig{number}.csv").read_text()
+        assert files[number]["csv"] == expected
+        assert (tmp_path / "py" / f"fig{number}.csv").read_text() == expected
+        assert str(tmp_path / "py" / f"fig{number}.csv") in (tmp_path / "py" / f"fig{number}.gp").read_text()
+
+
+def test_sweep_plan_and_figures_refuse_what_is_not_the_sweep():
+    plan = sim.sweep_plan([9], 1, steps=300)
+    assert [t["figure"] for t in plan] == [9] * len(plan)
+    assert len({t["fingerprint"] for t in plan}) == len(plan)
+    results = [sim.run_planned(t, steps=300) for t in plan]
+    assert list(sim.sweep_figures([9], 1, results, steps=300)) == [9]
+    with pytest.raises(ValueError, match="expected"):
+        sim.sweep_figures([9], 1, results[:-1], steps=300)
+    with pytest.raises(ValueError, match="fingerprint"):
+        sim.sweep_figures([9], 1, results, steps=301)
+    with pytest.raises(ValueError, match="twice"):
+        sim.sweep_plan([9, 9], 1)
+    with pytest.raises(ValueError, match="at least one"):
+        sim.sweep_plan([], 1)

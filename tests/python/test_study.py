@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import coba
-from support import EXAMPLES, coba_exe, without_seconds
+from command import EXAMPLES, coba_exe, without_seconds
 import coba.testing as ct
 
 DISASTER = EXAMPLES / "disaster" / "instance.json"
