@@ -364,3 +364,32 @@ def test_assert_gap_at_most():
         ct.assert_gap_at_most(instance, optimum.allocation, gap=float("nan"))
     with pytest.raises(TypeError):
         ct.assert_valid(instance, 3)
+
+
+# --- the type stubs name what the modules have ---
+
+def stub_names(path):
+    import ast
+    tree = ast.parse(pathlib.Path(path).read_text())
+    names = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, ast.Assign):
+            names.update(t.id for t in node.targets if isinstance(t, ast.Name))
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            names.add(node.target.id)
+    return {n for n in names if not n.startswith("_")}
+
+
+@pytest.mark.parametrize("module, stub", [("coba._coba", "_coba.pyi"), ("coba.sim", "sim.pyi"),
+                                          ("coba.temporal", "temporal.pyi")])
+def test_the_stubs_name_everything(module, stub):
+    import importlib
+    mod = importlib.import_module(module)
+    public = set(getattr(mod, "__all__", None) or
+                 [n for n in dir(mod) if not n.startswith("_") and n not in ("sim", "temporal")])
+    stubbed = stub_names(pathlib.Path(coba.__file__).parent / stub)
+    helpers = {"Methods", "Config", "RelationLike"}  # type aliases of the stubs alone
+    assert public - stubbed == set(), f"{module}: no stub for {sorted(public - stubbed)}"
+    assert stubbed - public - helpers == set(), f"{stub}: stubs of nothing: {sorted(stubbed - public - helpers)}"
