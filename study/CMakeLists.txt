@@ -6,6 +6,6 @@
 find_package(Threads REQUIRED)
 coba_module(study
   SOURCES
-    src/process.cpp src/method.cpp src/external.cpp src/study.cpp src/shrink.cpp src/report.cpp src/shard.cpp
+    src/process.cpp src/method.cpp src/external.cpp src/study.cpp src/shrink.cpp src/report.cpp src/shard.cpp src/packed_rows.cpp
   DEPS coba::solver coba::heuristic coba::verify coba::model nlohmann_json::nlohmann_json
   PRIVATE_DEPS fmt::fmt Threads::Threads)

@@ -58,8 +58,9 @@ def _client_or_local(client):
 
 
 def _gap_shard(index, of, count, seed, methods, options):
-    """One task: shard `index` of `of` of the study, as shard text."""
-    return _coba.gap_shard(index, of, count, seed, methods, **options)
+    """One task: shard `index` of `of` of the study, packed (the shard's
+    document with its rows in a binary layout: a tenth of the JSON's cost)."""
+    return _coba.gap_shard(index, of, count, seed, methods, packed=True, **options)
 
 
 def gap_study(client=None, count=100, seed=1, methods=DEFAULT_METHODS, *, chunk=1000, instances=None, **options):
@@ -83,10 +84,16 @@ def gap_study(client=None, count=100, seed=1, methods=DEFAULT_METHODS, *, chunk=
     tasks = max(1, math.ceil(total / chunk))
     # Checked here, before any task is sent: a bad option fails once, not once per task.
     _coba.gap_shard(1, tasks, count, seed, methods, check_only=True, **options)
+    from distributed import as_completed
+
+    shards = [None] * tasks
     with _client_or_local(client) as dask:
-        futures = [dask.submit(_gap_shard, k, tasks, count, seed, methods, options, pure=False)
-                   for k in range(1, tasks + 1)]
-        shards = dask.gather(futures)
+        futures = {dask.submit(_gap_shard, k, tasks, count, seed, methods, options, pure=False): k
+                   for k in range(1, tasks + 1)}
+        # Each shard is read as it arrives, while the workers go on.
+        for future in as_completed(futures):
+            k = futures[future]
+            shards[k - 1] = _coba.parse_gap_shard(future.result(), f"shard {k} of {tasks}")
     study = _coba.merge_gap_shards(shards, methods)
     if shrink and study.misbehaviours:
         study = _coba.shrink_gap_study(study, **shrink_options)

@@ -322,15 +322,17 @@ PyGapStudy gap_study(const StudyArguments& arguments, bool do_shrink, int shrink
   return out;
 }
 
-/// Shard `index` of `of` of the study, as the text of a coba-gap-shard
-/// document (docs/distributed.md); "" when only checking the arguments.
-std::string gap_shard(int index, int of, const StudyArguments& arguments, bool check_only) {
+/// Shard `index` of `of` of the study: the text of a coba-gap-shard
+/// document (docs/distributed.md), or with `packed` its packed bytes
+/// (shard_to_packed: what a Dask task returns); "" when only checking the
+/// arguments.
+py::object gap_shard(int index, int of, const StudyArguments& arguments, bool check_only, bool packed) {
   PreparedStudy p = prepare(arguments);
   for (const std::optional<PyInstance>& given : p.sources.objects) {
     if (given) throw py::value_error("gap_study(): a sharded study reads its instances from files: give paths, not coba.Instance objects");
   }
   if (of < 1 || index < 1 || index > of) throw py::value_error("gap_shard(): need 1 <= index <= of");
-  if (check_only) return {};
+  if (check_only) return py::str("");
   const study::InstanceSource source = source_of(p.sources);
   const study::StudyShard shard = run_interruptible([&](const std::atomic<bool>& stop) {
     study::StudyOptions run = p.options;
@@ -338,19 +340,45 @@ std::string gap_shard(int index, int of, const StudyArguments& arguments, bool c
     return study::run_shard(p.spec, index, of, source, run);
   });
   if (shard.result.stopped) throw py::value_error("gap_shard(): stopped");
-  return study::shard_to_json(shard).dump();
+  if (packed) return py::bytes(study::shard_to_packed(shard));
+  return py::str(study::shard_to_json(shard).dump());
 }
 
-/// The study of the shards (their texts), its methods `methods` (those
-/// the shards ran: Python callables for shrinking).
-PyGapStudy merge_gap_shards(const std::vector<std::string>& texts, const py::object& methods) {
+/// A shard read from its text (a str) or its packed bytes; ValueError
+/// naming `source` and the place for anything else.
+study::StudyShard read_gap_shard(const py::object& data, const std::string& source) {
+  study::ShardRead read;
+  if (py::isinstance<py::bytes>(data)) {
+    const std::string bytes = data.cast<std::string>();
+    const py::gil_scoped_release release;
+    read = study::parse_packed_shard(bytes, source);
+  } else if (py::isinstance<py::str>(data)) {
+    const std::string text = data.cast<std::string>();
+    const py::gil_scoped_release release;
+    read = study::parse_shard(text, source);
+  } else {
+    throw py::type_error("a shard is a str (its document), bytes (packed) or a coba GapShard");
+  }
+  if (!read.shard) throw py::value_error(read.error);
+  return std::move(*read.shard);
+}
+
+/// The study of the shards (read ones, their texts or packed bytes), its
+/// methods `methods` (those the shards ran: Python callables for shrinking).
+PyGapStudy merge_gap_shards(const std::vector<py::object>& texts, const py::object& methods) {
   std::vector<study::StudyShard> shards;
   std::vector<std::string> sources;
   for (std::size_t k = 0; k < texts.size(); ++k) {
     sources.push_back("shard " + std::to_string(k + 1));
-    study::ShardRead read = study::parse_shard(texts[k], sources.back());
-    if (!read.shard) throw py::value_error("merge_gap_shards(): " + read.error);
-    shards.push_back(std::move(*read.shard));
+    if (py::isinstance<study::StudyShard>(texts[k])) {
+      shards.push_back(texts[k].cast<const study::StudyShard&>());
+      continue;
+    }
+    try {
+      shards.push_back(read_gap_shard(texts[k], sources.back()));
+    } catch (const py::value_error& e) {
+      throw py::value_error(std::string("merge_gap_shards(): ") + e.what());
+    }
   }
   study::MergedStudy merged = study::merge_shards(std::move(shards), sources);
   if (!merged.error.empty()) throw py::value_error("merge_gap_shards(): " + merged.error);
@@ -520,17 +548,27 @@ void register_study(py::module_& m) {
         py::arg("shrink_runs") = 500, py::arg("shrink_seconds") = 60.0, "The gap study of `coba gap` (docs/python.md).");
   m.def("gap_shard", [arguments](int index, int of, std::size_t count, std::uint64_t seed, py::object methods, py::object instances,
                                  py::dict options, double time_limit, double method_time_limit, std::string method_memory, int jobs,
-                                 bool check_only) {
+                                 bool check_only, bool packed) {
           return gap_shard(index, of,
                            arguments(count, seed, std::move(methods), std::move(instances), std::move(options), time_limit,
                                      method_time_limit, std::move(method_memory), jobs),
-                           check_only);
+                           check_only, packed);
         },
         py::arg("index"), py::arg("of"), py::arg("count") = 100, py::arg("seed") = 1,
         py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"}, py::kw_only(),
         py::arg("instances") = py::none(), py::arg("options") = py::dict(), py::arg("time_limit") = 0.0,
         py::arg("method_time_limit") = 60.0, py::arg("method_memory") = "", py::arg("jobs") = 1, py::arg("check_only") = false,
+        py::arg("packed") = false,
         "Shard index/of of a gap study, as coba-gap-shard text (coba gap --shard; docs/distributed.md).");
+  py::class_<study::StudyShard>(m, "GapShard", "A shard of a gap study, read (parse_gap_shard), to be merged.")
+      .def_readonly("index", &study::StudyShard::index)
+      .def_readonly("of", &study::StudyShard::of)
+      .def_property_readonly("rows", [](const study::StudyShard& s) { return s.result.rows.size(); })
+      .def("__repr__", [](const study::StudyShard& s) {
+        return "<coba.GapShard " + std::to_string(s.index) + "/" + std::to_string(s.of) + ">";
+      });
+  m.def("parse_gap_shard", &read_gap_shard, py::arg("data"), py::arg("source") = "<shard>",
+        "A shard from its text or packed bytes, read as coba merge reads it.");
   m.def("merge_gap_shards", &merge_gap_shards, py::arg("shards"),
         py::arg("methods") = std::vector<std::string>{"coba", "greedy", "traderbots", "cobos"},
         "The study of shards 1..N (their texts), as coba merge merges them.");

@@ -7,10 +7,12 @@
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <string_view>
 #include <utility>
 
 #include "coba/io/input_error.hpp"
 #include "coba/io/json.hpp"
+#include "packed_rows.hpp"
 
 namespace coba::study {
 namespace {
@@ -19,6 +21,7 @@ using nlohmann::json;
 using G = model::GenerateOptions;
 
 constexpr const char* kFormat = "coba-gap-shard";
+constexpr std::string_view kPackedMagic = "coba-gap-shard-packed 1\n";
 constexpr int kVersion = 1;
 /// The most shards of one study (--shard K/N): far beyond any cluster, and
 /// small enough that no index arithmetic overflows.
@@ -296,7 +299,9 @@ StudyRow read_row(const json& j, const std::string& ptr) {
   return r;
 }
 
-StudyShard read_shard(const json& doc) {
+/// The shard of `doc`; its rows are `packed` when given (then the
+/// document's own rows must be empty: parse_packed_shard).
+StudyShard read_shard(const json& doc, std::vector<StudyRow>* packed = nullptr) {
   expect_object(doc, "", {"format", "version", "shard", "spec", "result"});
   if (get_string(doc["format"], "/format") != kFormat) {
     throw Bad{"/format", fmt::format("expected \"{}\", got {}", kFormat, doc["format"].dump())};
@@ -333,14 +338,16 @@ StudyShard read_shard(const json& doc) {
                                      out.unreadable.size(), size)};
   }
   const json& rows = get_array(result["rows"], "/result/rows");
+  if (packed != nullptr && !rows.empty()) throw Bad{"/result/rows", "a packed shard keeps its rows apart"};
+  const std::size_t count = packed != nullptr ? packed->size() : rows.size();
   const std::size_t methods = s.spec.methods.size();
-  if (rows.size() != static_cast<std::size_t>(out.instances) * methods) {
+  if (count != static_cast<std::size_t>(out.instances) * methods) {
     throw Bad{"/result/rows", fmt::format("expected {} rows ({} instances × {} methods), got {}", out.instances * methods,
-                                          out.instances, methods, rows.size())};
+                                          out.instances, methods, count)};
   }
-  for (std::size_t k = 0; k < rows.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     const std::string ptr = fmt::format("/result/rows/{}", k);
-    StudyRow row = read_row(rows[k], ptr);
+    StudyRow row = packed != nullptr ? std::move((*packed)[k]) : read_row(rows[k], ptr);
     const MethodSpec& method = s.spec.methods[k % methods];
     if (row.method != method.name) throw Bad{ptr + "/method", fmt::format("expected \"{}\" (rows go by instance, then method)", method.name)};
     if (is_misbehaviour(row.outcome)) out.misbehaviours.push_back({StudyInstance{row.instance, row.seed, {}}, method, row.outcome, row.detail});
@@ -401,7 +408,11 @@ json shard_to_json(const StudyShard& shard) {
             {"rows", rows}}}};
 }
 
-ShardRead parse_shard(const std::string& text, const std::string& source) {
+namespace {
+
+/// The shard of the JSON `text` (its rows `packed` when given), or the
+/// error naming `source` and the place.
+ShardRead read_text(const std::string& text, const std::string& source, std::vector<StudyRow>* packed) {
   ShardRead out;
   json doc;
   io::InputError error;
@@ -411,13 +422,52 @@ ShardRead parse_shard(const std::string& text, const std::string& source) {
     return out;
   }
   try {
-    out.shard = read_shard(doc);
+    out.shard = read_shard(doc, packed);
   } catch (const Bad& bad) {
     out.error = io::InputError{source, 0, bad.pointer.empty() ? "/" : bad.pointer, bad.message}.describe();
   } catch (const json::exception& e) {  // not expected: every access above is checked first
     out.error = fmt::format("{}: {}", source, e.what());
   }
   return out;
+}
+
+}  // namespace
+
+ShardRead parse_shard(const std::string& text, const std::string& source) { return read_text(text, source, nullptr); }
+
+std::string shard_to_packed(const StudyShard& shard) {
+  StudyShard header{shard.index, shard.of, shard.range, shard.spec, {}};
+  header.result.instances = shard.result.instances;
+  header.result.exact_optimal = shard.result.exact_optimal;
+  header.result.exact_unallocatable = shard.result.exact_unallocatable;
+  header.result.exact_limit = shard.result.exact_limit;
+  header.result.unreadable = shard.result.unreadable;
+  const std::string text = shard_to_json(header).dump();
+  std::string out(kPackedMagic);
+  out += std::to_string(text.size()) + "\n" + text;
+  out += detail::pack_rows(shard.result.rows);
+  return out;
+}
+
+ShardRead parse_packed_shard(std::string_view bytes, const std::string& source) {
+  ShardRead out;
+  const auto fail = [&](const std::string& what) {
+    out.error = fmt::format("{}: not a packed coba-gap-shard: {}", source, what);
+    return out;
+  };
+  if (!bytes.starts_with(kPackedMagic)) return fail("it does not start with \"" + std::string(kPackedMagic.substr(0, kPackedMagic.size() - 1)) + "\"");
+  bytes.remove_prefix(kPackedMagic.size());
+  const std::size_t end = bytes.find('\n');
+  std::size_t length = 0;
+  const auto [ptr, ec] = std::from_chars(bytes.data(), bytes.data() + std::min(end, bytes.size()), length);
+  if (end == std::string_view::npos || ec != std::errc() || ptr != bytes.data() + end || length > bytes.size() - end - 1) {
+    return fail("the header's length is missing or too large");
+  }
+  const std::string header(bytes.substr(end + 1, length));
+  std::string error;
+  std::optional<std::vector<StudyRow>> rows = detail::unpack_rows(bytes.substr(end + 1 + length), error);
+  if (!rows) return fail(error);
+  return read_text(header, source, &*rows);
 }
 
 MergedStudy merge_shards(std::vector<StudyShard> shards, const std::vector<std::string>& sources) {

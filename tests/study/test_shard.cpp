@@ -313,3 +313,47 @@ TEST_F(ShardRefusals, EveryCorruptionNamesTheFileAndThePointer) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PackedShard, EqualsTheJsonShardRowForRow) {
+  const StudySpec spec = generated_spec(40);
+  for (const int of : {1, 3}) {
+    for (int k = 1; k <= of; ++k) {
+      const StudyShard ran = run_shard(spec, k, of, source_of(spec), options_of(spec));
+      const ShardRead packed = parse_packed_shard(shard_to_packed(ran), "packed");
+      ASSERT_TRUE(packed.shard.has_value()) << packed.error;
+      const StudyShard from_json = round_trip(ran, "json");
+      expect_same_rows(packed.shard->result.rows, from_json.result.rows, true);
+      EXPECT_EQ(csv_of(packed.shard->result.rows), csv_of(ran.result.rows));
+      EXPECT_EQ(packed.shard->result.misbehaviours.size(), from_json.result.misbehaviours.size());
+      EXPECT_EQ(packed.shard->result.instances, ran.result.instances);
+      EXPECT_TRUE(same_spec(packed.shard->spec, ran.spec));
+    }
+  }
+}
+
+TEST(PackedShard, EveryCorruptionIsRefusedNeverACrash) {
+  const StudySpec spec = generated_spec(6);
+  const std::string good = shard_to_packed(run_shard(spec, 1, 1, source_of(spec), options_of(spec)));
+  ASSERT_TRUE(parse_packed_shard(good, "p").shard.has_value());
+  const auto refused = [](const std::string& bytes, const std::string& expected) {
+    const ShardRead read = parse_packed_shard(bytes, "p.bin");
+    EXPECT_FALSE(read.shard.has_value());
+    EXPECT_NE(read.error.find(expected), std::string::npos) << read.error;
+  };
+  refused("{}", "does not start with");
+  refused(good.substr(0, 30), "header's length");
+  refused(good.substr(0, good.size() - 3), "truncated");
+  refused(good + "x", "left after the last row");
+  // Every prefix and every single-byte change: a clear refusal or a shard, never a crash.
+  for (std::size_t n = 0; n < good.size(); n += 7) {
+    EXPECT_FALSE(parse_packed_shard(good.substr(0, n), "p").shard.has_value()) << n;
+    std::string flipped = good;
+    flipped[n] = static_cast<char>(flipped[n] ^ 0x5A);
+    const ShardRead read = parse_packed_shard(flipped, "p");
+    EXPECT_TRUE(read.shard.has_value() != !read.error.empty());
+  }
+}
+
+}  // namespace

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "coba/model/generate.hpp"
@@ -96,6 +97,15 @@ struct ShardRead {
 /// their instance carries its key and seed only (the shard that found them
 /// shrank them).
 [[nodiscard]] ShardRead parse_shard(const std::string& text, const std::string& source);
+
+/// The shard packed for passing between processes (a Dask task's result,
+/// docs/distributed.md): the shard's JSON document without its rows, then
+/// the rows in a fixed binary layout (src/packed_rows.hpp), which costs a
+/// tenth of their JSON to write and read. Not a file format: it may change
+/// with any version of coba.
+[[nodiscard]] std::string shard_to_packed(const StudyShard& shard);
+/// Reads a packed shard as strictly as parse_shard reads a document; never throws.
+[[nodiscard]] ShardRead parse_packed_shard(std::string_view bytes, const std::string& source);
 
 /// Invariant: error empty ⇔ spec and result are the merged study's.
 struct MergedStudy {
