@@ -147,6 +147,7 @@ MethodRun run_external(const model::Instance& instance, const MethodSpec& spec, 
                          {"COBA_SCRATCH", scratch}};
   request.limits.wall_seconds = options.external.wall_seconds;
   request.limits.memory_bytes = options.external.memory_bytes;
+  request.stop = options.stop;
   const ProcessResult p = run_process(request);
 
   MethodRun run;
@@ -156,6 +157,8 @@ MethodRun run_external(const model::Instance& instance, const MethodSpec& spec, 
       run = ended(RunEnd::TimedOut, fmt::format("killed after {} s", io::human_number(options.external.wall_seconds)));
       break;
     case ProcessEnd::OutputTooLarge: run = ended(RunEnd::Malformed, "printed more than the output limit"); break;
+    // The study is being stopped and drops its rows: the nearest end.
+    case ProcessEnd::Stopped: run = ended(RunEnd::TimedOut, "killed: the study was stopped"); break;
     case ProcessEnd::Signalled:
       run = p.memory_exhausted ? ended(RunEnd::OutOfMemory, "killed by " + signal_name(p.signal) + " out of memory")
                                : ended(RunEnd::Crashed, "killed by " + signal_name(p.signal));

@@ -33,6 +33,8 @@ constexpr auto kDrainGrace = std::chrono::seconds(1);
 // How often coba looks whether the direct child exited while its pipes are
 // still open (a background grandchild holding them).
 constexpr int kExitCheckMs = 20;
+// How often a run with a stop flag looks at it (ProcessRequest::stop).
+constexpr int kStopCheckMs = 50;
 constexpr std::size_t kReadBytes = 65536;  // one read; a pipe's default capacity
 
 std::string error_text(int error) { return std::error_code(error, std::generic_category()).message(); }
@@ -311,8 +313,14 @@ ProcessResult run_process(const ProcessRequest& request) {
       killed_for = ProcessEnd::TimedOut;
       give_up = now + kDrainGrace;
     }
+    if (!killed_for && request.stop != nullptr && request.stop->load()) {
+      kill_group(pid);
+      killed_for = ProcessEnd::Stopped;
+      give_up = now + kDrainGrace;
+    }
 
     int timeout = exited ? ms_until(now, *give_up) : (exit_watch.fd >= 0 ? -1 : kExitCheckMs);
+    if (!killed_for && request.stop != nullptr) timeout = timeout < 0 ? kStopCheckMs : std::min(timeout, kStopCheckMs);
     if (!killed_for && deadline) timeout = timeout < 0 ? ms_until(now, *deadline) : std::min(timeout, ms_until(now, *deadline));
     std::array<pollfd, 4> fds{};
     for (std::size_t i = 0; i < streams.size(); ++i) fds[i] = pollfd{streams[i].fd.fd, POLLIN, 0};  // -1: ignored

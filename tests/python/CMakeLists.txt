@@ -19,6 +19,6 @@ set_tests_properties(example_python_allocator PROPERTIES ENVIRONMENT "${coba_pyt
 # COBA_PYTHON_INSTALL_DIR under it), not from the build tree.
 set(coba_python_prefix ${CMAKE_CURRENT_BINARY_DIR}/install-test)
 add_test(NAME python_install COMMAND /bin/sh -c
-  "rm -rf \"$0\" && \"$1\" --install \"$2\" --prefix \"$0\" >/dev/null && cd / && PYTHONPATH=\"$0/$3\" /usr/bin/python3 -c 'import coba, sys; assert coba.__file__.startswith(sys.argv[1]), coba.__file__; assert coba.generate(1).validate() == []' \"$0\""
+  "rm -rf \"$0\" && \"$1\" --install \"$2\" --prefix \"$0\" >/dev/null && cd / && PYTHONPATH=\"$0/$3\" /usr/bin/python3 -c 'import coba, sys; assert coba.__file__.startswith(sys.argv[1]), coba.__file__; import coba.testing, coba.distributed, coba.sim, coba.temporal; assert coba.generate(1).validate() == []; assert coba.sim.table1()' \"$0\""
   ${coba_python_prefix} ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${COBA_PYTHON_INSTALL_DIR})
 set_tests_properties(python_install PROPERTIES LABELS no-sanitize TIMEOUT 120)

@@ -286,6 +286,14 @@ def test_ctrl_c_ends_a_gap_study():
     assert time.monotonic() - start < 10
 
 
+def test_ctrl_c_ends_a_gap_study_waiting_on_a_command():
+    start = time.monotonic()
+    interrupt_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        coba.gap_study(4, seed=1, methods={"hangs": "cmd:sleep 30"}, jobs=2)
+    assert time.monotonic() - start < 10
+
+
 def test_ctrl_c_ends_a_temporal_solve():
     network = coba.temporal.generate(1500, degree=11, seed=3)  # not solved within 3 s
     start = time.monotonic()

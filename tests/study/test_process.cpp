@@ -9,6 +9,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -225,6 +226,32 @@ TEST_F(ProcessTest, TimeoutKillsTheCommand) {
   EXPECT_EQ(r.end, ProcessEnd::TimedOut);
   EXPECT_LT(r.seconds, kHangGuardSeconds);
   EXPECT_GE(r.seconds, 0.3);
+}
+
+TEST_F(ProcessTest, AStopFlagKillsTheCommandAndItsChildren) {
+  std::atomic<bool> stop{false};
+  ProcessRequest request = request_for("(sleep 30; echo x) & echo $!; sleep 30");
+  request.stop = &stop;
+  std::thread stopper([&stop] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    stop = true;
+  });
+  const ProcessResult r = run_process(request);
+  stopper.join();
+  EXPECT_EQ(r.end, ProcessEnd::Stopped);
+  EXPECT_GE(r.seconds, 0.3);
+  EXPECT_LT(r.seconds, kHangGuardSeconds);
+  ASSERT_FALSE(r.stdout_text.empty());
+  EXPECT_TRUE(dies_soon(first_pid(r.stdout_text)));
+}
+
+TEST_F(ProcessTest, AStopFlagNeverSetChangesNothing) {
+  std::atomic<bool> stop{false};
+  ProcessRequest request = request_for("echo hi");
+  request.stop = &stop;
+  const ProcessResult r = run_process(request);
+  EXPECT_EQ(r.end, ProcessEnd::Exited);
+  EXPECT_EQ(r.stdout_text, "hi\n");
 }
 
 TEST_F(ProcessTest, BackgroundGrandchildHoldingStdoutIsKilled) {

@@ -95,8 +95,9 @@ struct RunOptions {
   ExternalLimits external;
   std::uint64_t seed = 0;    ///< COBA_SEED of an external run
   std::string instance_key;  ///< COBA_INSTANCE of an external run
-  /// The exact solver stops, as at its time limit, once *stop is true (an
-  /// interrupt); it outlives the run. nullptr: none.
+  /// The exact solver stops, as at its time limit, and an external command is
+  /// killed, once *stop is true (an interrupt); it outlives the run. nullptr:
+  /// none.
   const std::atomic<bool>* stop = nullptr;
 };
 

@@ -7,6 +7,7 @@
 // close-on-exec, so one child never holds another child's pipes open.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -32,6 +33,9 @@ struct ProcessRequest {
   std::vector<std::pair<std::string, std::string>> environment;  ///< set on top of the inherited environment
   std::string working_directory;                                   ///< empty: coba's own
   ProcessLimits limits;
+  /// Once *stop is true the group is killed (a caller's interrupt: ends as
+  /// Stopped); looked at every 50 ms. It outlives the call. nullptr: none.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 enum class ProcessEnd {
@@ -39,6 +43,7 @@ enum class ProcessEnd {
   Signalled,       ///< killed by a signal it did not get from coba: `signal` is set
   TimedOut,        ///< coba killed the group at limits.wall_seconds
   OutputTooLarge,  ///< coba killed the group at limits.max_stdout_bytes
+  Stopped,         ///< coba killed the group when ProcessRequest::stop was set
   SpawnFailed,     ///< no process ran: spawn_error says why
 };
 
