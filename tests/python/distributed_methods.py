@@ -27,3 +27,17 @@ def truncating(instance):
     for award in d["awards"]:
         award["start"] = float(math.trunc(award["start"]))
     return d
+
+
+def kills_its_worker_once(instance):
+    """greedy_in_python, except that on the instance named by
+    COBA_TEST_KILL_INSTANCE it SIGKILLs its own process — once: the marker
+    file COBA_TEST_KILL_MARKER says it already did."""
+    import os
+    import signal
+    marker = os.environ.get("COBA_TEST_KILL_MARKER")
+    if marker and instance.name == os.environ.get("COBA_TEST_KILL_INSTANCE") and not os.path.exists(marker):
+        with open(marker, "w") as f:
+            f.write(str(os.getpid()))
+        os.kill(os.getpid(), signal.SIGKILL)
+    return greedy_in_python(instance)

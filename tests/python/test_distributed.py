@@ -5,11 +5,8 @@ whatever the chunk size, also when a worker is killed partway. Run by CTest
 
 import os
 import pathlib
-import signal
 import subprocess
 import sys
-import threading
-import time
 
 import pytest
 
@@ -90,27 +87,29 @@ def test_bad_arguments_fail_before_any_task(client):
         cd.gap_study(client, methods=["coba"], instances=[coba.generate(1)])
 
 
-def test_a_worker_killed_partway_changes_nothing():
-    methods = {"coba": None, "slow": distributed_methods.slow_greedy}
-    single = coba.gap_study(400, seed=11, methods=methods)
-    with cd.local_client(2) as c:
-        pids = list(c.run(os.getpid).values())
-        assert len(pids) == 2
-        done = threading.Event()
-        killed = []
-
-        def kill_one():
-            time.sleep(1.0)  # the study takes about 2 s per worker (slow_greedy sleeps)
-            if not done.is_set():
-                os.kill(pids[0], signal.SIGKILL)
-                killed.append(pids[0])
-
-        killer = threading.Thread(target=kill_one)
-        killer.start()
-        study = cd.gap_study(c, 400, seed=11, methods=methods, chunk=10)
-        done.set()
-        killer.join()
-    assert killed, "the study ended before a worker could be killed"
+def test_a_worker_killed_partway_changes_nothing(tmp_path):
+    """A 2,000-instance study during which one worker process dies (SIGKILL,
+    sent by a method to its own process on one instance, once): Dask reruns
+    the lost task, and the CSV still equals `coba gap`'s and the single run's."""
+    out = tmp_path / "gap.csv"
+    run = subprocess.run([coba_exe(), "gap", "--count", "2000", "--seed", "7", "--csv", str(out)],
+                         capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stderr
+    marker = tmp_path / "killed"
+    victim = coba.generate(7 + 1234).name
+    os.environ.update(COBA_TEST_KILL_MARKER=str(marker), COBA_TEST_KILL_INSTANCE=victim)
+    methods = {"coba": None, "greedy": None, "traderbots": None, "cobos": None,
+               "killer": distributed_methods.kills_its_worker_once}
+    try:
+        with cd.local_client(2) as c:  # a cluster of its own: the environment reaches its workers
+            study = cd.gap_study(c, 2000, seed=7, methods=methods, chunk=100)
+    finally:
+        del os.environ["COBA_TEST_KILL_MARKER"], os.environ["COBA_TEST_KILL_INSTANCE"]
+    assert marker.exists(), "no worker was killed"
+    rows = study.csv().splitlines()
+    builtin = [line for line in rows if line.split(",")[2] != "killer"]
+    assert without_seconds("\n".join(builtin)) == without_seconds(out.read_text())
+    single = coba.gap_study(2000, seed=7, methods=methods)  # the marker is there: nothing is killed now
     assert without_seconds(study.csv()) == without_seconds(single.csv())
 
 
