@@ -2,7 +2,6 @@
 Dask's worker processes can import them (PYTHONPATH holds this folder)."""
 
 import math
-import time
 
 import coba
 
@@ -10,12 +9,6 @@ import coba
 def greedy_in_python(instance):
     """coba's greedy, called through the Python API: an allocation or None."""
     return coba.allocate(instance, "greedy").allocation
-
-
-def slow_greedy(instance):
-    """greedy_in_python, 10 ms slower: long enough to kill a worker partway."""
-    time.sleep(0.01)
-    return greedy_in_python(instance)
 
 
 def truncating(instance):

@@ -11,7 +11,7 @@ import sys
 import pytest
 
 import coba
-from command import EXAMPLES, coba_exe, without_seconds
+from command import coba_exe, without_seconds
 import coba.distributed as cd
 
 HERE = pathlib.Path(__file__).resolve().parent
