@@ -7,6 +7,6 @@ find_package(Threads REQUIRED)
 find_package(NLopt 2.7 CONFIG REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
 coba_module(sim
   SOURCES
-    src/config.cpp src/random.cpp src/comm.cpp src/team.cpp src/site.cpp src/trace.cpp src/world.cpp src/coordination.cpp src/simulation.cpp src/sweep.cpp src/sweep_report.cpp src/tune.cpp
+    src/config.cpp src/random.cpp src/comm.cpp src/team.cpp src/site.cpp src/trace.cpp src/world.cpp src/coordination.cpp src/simulation.cpp src/report.cpp src/sweep.cpp src/sweep_report.cpp src/tune.cpp
   DEPS coba::heuristic coba::model coba::temporal Threads::Threads
   PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt NLopt::nlopt_cxx)

@@ -6,7 +6,10 @@ optional, over Table 1's defaults; None: Table 1), and every result is a
 dict, so all of it pickles for a distributed runner:
 
 - ``run(config=None, seed=None, *, steps=None, approach=None)`` — one run:
-  the object ``coba sim --json`` prints (``approach``, ``seed``, ``stats``).
+  the object ``coba sim --json`` prints (``type``, ``approach``, ``seed``,
+  ``steps``, ``sites_issued``, ``nct``, ``nft``, ``open``, ``success_pct``,
+  ``mean_subnetworks``, ``auctions``, ``candidate_absent``,
+  ``indirect_awards``, ``busy_bids``, ``stats``; docs/sim.md "Output").
 - ``table1()`` — Table 1's config, every member; ``load_config(path)`` — a
   config file read as ``coba sim --config`` reads it.
 - ``figures()``, ``figure(number, config=None)`` — a figure of §5.1: its

@@ -15,6 +15,7 @@
 
 #include "core.hpp"
 #include "coba/sim/config.hpp"
+#include "coba/sim/report.hpp"
 #include "coba/sim/simulation.hpp"
 #include "coba/sim/sweep.hpp"
 #include "coba/sim/sweep_report.hpp"
@@ -69,12 +70,6 @@ sim::Approach checked_approach(const std::string& text) {
   return approach;
 }
 
-/// A statistic as `coba sim --json` writes it: counters as ints, means as floats.
-py::object stat_value(double value) {
-  if (std::abs(value) < 0x1.0p53 && value == std::trunc(value)) return py::int_(static_cast<std::int64_t>(value));
-  return py::float_(value);
-}
-
 py::dict run(const py::object& config_arg, std::optional<std::uint64_t> seed, std::optional<long long> steps,
              std::optional<std::string> approach) {
   std::string source;
@@ -88,13 +83,9 @@ py::dict run(const py::object& config_arg, std::optional<std::uint64_t> seed, st
   const sim::RunResult result = run_interruptible([&](const std::atomic<bool>& stop) {
     return sim::run_simulation(config, {.seed = config.seed, .steps = config.steps, .trace = false, .stop = &stop});
   });
-  py::dict stats;
-  for (const auto& [name, value] : sim::stat_items(result)) stats[py::str(name)] = stat_value(value);
-  py::dict out;
-  out["approach"] = sim::to_string(config.approach);
-  out["seed"] = result.seed;
-  out["stats"] = stats;
-  return out;
+  // The very text `coba sim --json` prints, read by Python's json: the same
+  // object by construction (tests/python/test_sim.py compares them).
+  return py::module_::import("json").attr("loads")(sim::run_json(result, config.approach)).cast<py::dict>();
 }
 
 /// A sweep's base: the config with the steps that will run (`coba sweep`
@@ -318,7 +309,9 @@ py::object load_config(const std::string& path) {
 void register_sim(py::module_& m) {
   m.def("run", &run, py::arg("config") = py::none(), py::arg("seed") = py::none(), py::kw_only(), py::arg("steps") = py::none(),
         py::arg("approach") = py::none(),
-        "One run (`coba sim --json`): {'approach', 'seed', 'stats'}; seed, steps and approach override the config's run.");
+        "One run: the object `coba sim --json` prints (docs/sim.md \"Output\"): type, approach, seed, steps, sites_issued, nct, nft, open, "
+        "success_pct, mean_subnetworks, auctions, candidate_absent, indirect_awards, busy_bids, stats; seed, steps and approach override "
+        "the config's run.");
   m.def("table1", [] { return config_dict(sim::SimConfig{}); }, "Table 1's config (the defaults) as a dict, every member.");
   m.def("load_config", &load_config, py::arg("path"), "A config file over Table 1's defaults, as a dict (every member).");
   m.def("figures", [] { return std::vector<int>(sim::kFigureNumbers.begin(), sim::kFigureNumbers.end()); },

@@ -1,5 +1,6 @@
 #include "coba/sim/simulation.hpp"
 
+#include <algorithm>
 #include <map>
 #include <mutex>
 
@@ -17,7 +18,7 @@ std::vector<std::pair<std::string, double>> stat_items(const RunResult& r) {
       {"sites_discovered", d(s.sites_discovered)},
       {"nct", d(s.nct)},
       {"nft", d(s.nft)},
-      {"sites_open", d(s.sites_issued - s.nct - s.nft)},
+      {"sites_open", d(r.sites_open)},
       {"subnetwork_changes", d(s.subnetwork_changes)},
       {"mean_subnetworks", s.steps > 0 ? s.subnetworks_sum / d(s.steps) : 0.0},
       {"auctions", d(c.auctions)},
@@ -25,6 +26,7 @@ std::vector<std::pair<std::string, double>> stat_items(const RunResult& r) {
       {"auctions_candidate_absent", d(c.auctions_candidate_absent)},
       {"auctions_failed_other", d(c.auctions_failed_other)},
       {"bidders", d(c.bidders)},
+      {"busy_bids", d(c.busy_bids)},
       {"awards", d(c.awards)},
       {"indirect_awards", d(c.indirect_awards)},
       {"awards_lost", d(c.awards_lost)},
@@ -65,6 +67,8 @@ RunResult run_simulation(const SimConfig& config, const RunOptions& options) {
     if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) break;
   }
   result.stats = world.stats();
+  result.sites_open = std::count_if(world.sites().begin(), world.sites().end(),
+                                    [](const Site& s) { return s.status == SiteStatus::Waiting || s.status == SiteStatus::Discovered; });
   result.coordination = coordinator.stats();
   return result;
 }

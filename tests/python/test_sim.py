@@ -38,7 +38,11 @@ def test_run_equals_coba_sim_json(tmp_path, approach):
                             "--approach", approach).stdout)
     mine = sim.run(config, 7, steps=STEPS, approach=approach)
     assert mine == theirs
-    assert mine["stats"]["sites_issued"] > 0 and mine["seed"] == 7 and mine["approach"] == approach
+    assert mine["type"] == "run" and mine["seed"] == 7 and mine["approach"] == approach and mine["steps"] == STEPS
+    assert mine["sites_issued"] > 0 and mine["nct"] + mine["nft"] + mine["open"] == mine["sites_issued"]
+    assert mine["success_pct"] == pytest.approx(100 * mine["nct"] / mine["sites_issued"])
+    assert mine["busy_bids"] == 0 and mine["stats"]["sites_open"] == mine["open"]
+    assert all(isinstance(mine[k], int) for k in ("seed", "nct", "nft", "open", "sites_issued", "candidate_absent"))
     assert all(isinstance(v, int) for k, v in mine["stats"].items() if k in ("nct", "nft", "sites_issued"))
 
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "coba/sim/report.hpp"
 #include "coba/sim/simulation.hpp"
 
 namespace coba::sim {
@@ -50,11 +51,15 @@ TEST(Run, ParallelRunsEqualSerialRuns) {
 
 TEST(Run, CountsAddUp) {
   const SimConfig c = busy_config();
+  std::int64_t open = 0;
   for (const std::uint64_t seed : {7ULL, 8ULL, 9ULL}) {
     const RunResult r = run_simulation(c, {.seed = seed, .steps = 6000, .trace = true});
     const WorldStats& s = r.stats;
     EXPECT_EQ(s.steps, 6000);
-    EXPECT_LE(s.nct + s.nft, s.sites_issued);
+    // Every site issued is completed, failed or still open (counted from the
+    // sites' status, apart from the counters).
+    EXPECT_EQ(s.nct + s.nft + r.sites_open, s.sites_issued);
+    open += r.sites_open;
     EXPECT_LE(s.sites_discovered, s.sites_issued);
     const auto count = [&](EventKind k) {
       return std::count_if(r.trace.events().begin(), r.trace.events().end(), [&](const Event& e) { return e.kind == k; });
@@ -64,7 +69,46 @@ TEST(Run, CountsAddUp) {
     EXPECT_EQ(count(EventKind::SiteCompleted), s.nct);
     EXPECT_EQ(count(EventKind::SiteFailed), s.nft);
     EXPECT_EQ(count(EventKind::SubnetworkChanged), s.subnetwork_changes);
+    EXPECT_EQ(r.coordination.busy_bids, 0);  // only idle robots bid in today's model
   }
+  EXPECT_GT(open, 0);  // some sites are open at the end, or the first check tests nothing
+}
+
+TEST(Run, TheHeadlineIsTheRunsStatistics) {
+  const SimConfig c = busy_config();
+  const RunResult r = run_simulation(c, {.seed = 7, .steps = 6000, .trace = false});
+  const Headline h = headline(r);
+  EXPECT_EQ(h.steps, 6000);
+  EXPECT_EQ(h.nct, r.stats.nct);
+  EXPECT_EQ(h.nft, r.stats.nft);
+  EXPECT_EQ(h.open, r.sites_open);
+  EXPECT_EQ(h.nct + h.nft + h.open, h.sites_issued);
+  ASSERT_TRUE(h.success_pct.has_value());
+  EXPECT_DOUBLE_EQ(*h.success_pct, 100.0 * static_cast<double>(h.nct) / static_cast<double>(h.sites_issued));
+  EXPECT_EQ(h.candidate_absent, r.coordination.auctions_candidate_absent);
+  EXPECT_EQ(h.indirect_awards, r.coordination.indirect_awards);
+  const auto items = stat_items(r);
+  const auto stat = [&](const std::string& name) {
+    for (const auto& [n, v] : items) {
+      if (n == name) return v;
+    }
+    ADD_FAILURE() << name;
+    return -1.0;
+  };
+  EXPECT_EQ(h.mean_subnetworks, stat("mean_subnetworks"));
+  EXPECT_EQ(static_cast<double>(h.open), stat("sites_open"));
+  EXPECT_EQ(static_cast<double>(h.auctions), stat("auctions"));
+  // The JSON object holds the same, the seed as an integer.
+  const auto doc = nlohmann::json::parse(run_json(r, Approach::Coba, 2));
+  EXPECT_EQ(doc.at("run"), 2);
+  EXPECT_EQ(doc.at("seed").get<std::uint64_t>(), 7U);
+  EXPECT_EQ(doc.at("open").get<std::int64_t>(), h.open);
+  EXPECT_EQ(doc.at("stats").size(), items.size());
+
+  // No site issued: no percentage.
+  const RunResult none = run_simulation(c, {.seed = 7, .steps = 0, .trace = false});
+  EXPECT_FALSE(headline(none).success_pct.has_value());
+  EXPECT_TRUE(nlohmann::json::parse(run_json(none, Approach::Coba)).at("success_pct").is_null());
 }
 
 TEST(Trace, HeaderHoldsTheConfigAndEveryLineIsJson) {

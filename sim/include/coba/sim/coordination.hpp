@@ -118,6 +118,9 @@ struct CoordinationStats {
   std::int64_t auctions_candidate_absent = 0;
   std::int64_t auctions_failed_other = 0;  ///< robot conflict or temporal
   std::int64_t bidders = 0;                ///< Σ over auctions of robots whose bids reached the auctioneer
+  /// Bids by robots with a non-empty queue: always 0 today, since only idle
+  /// robots bid or relay (participants() skips the others; issue 19).
+  std::int64_t busy_bids = 0;
   std::int64_t awards = 0;
   std::int64_t indirect_awards = 0;
   std::int64_t awards_lost = 0;       ///< an award message did not arrive: re-auction

@@ -24,11 +24,15 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
-/// The outcome of one run. Invariant: stats.nct + stats.nft <= stats.sites_issued.
+/// The outcome of one run.
+/// Invariant: stats.nct + stats.nft + sites_open == stats.sites_issued.
 struct RunResult {
   std::uint64_t seed = 0;
   std::int64_t steps = 0;  ///< steps run: RunOptions::steps unless stopped
   WorldStats stats;
+  /// Sites still waiting or discovered after the last step, counted from the
+  /// sites' status (not derived from the counters, so the invariant is a check).
+  std::int64_t sites_open = 0;
   CoordinationStats coordination;
   Trace trace;
 };
