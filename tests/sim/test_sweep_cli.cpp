@@ -52,7 +52,8 @@ TEST(SweepCli, WritesOneCsvRowPerPointAndApproach) {
   ASSERT_EQ(rows.size(), 1U + 8U * 3U);
   EXPECT_EQ(rows[0],
             "figure,parameter,point,label,x,social_entropy,approach,runs,nct_mean,nct_stddev,nct_ci95,nft_mean,nft_stddev,nft_ci95,"
-            "sites_issued_mean,sites_discovered_mean,candidate_absent_mean,indirect_awards_mean,mean_subnetworks_mean");
+            "sites_issued_mean,sites_discovered_mean,candidate_absent_mean,indirect_awards_mean,mean_subnetworks_mean,"
+            "open_mean,open_stddev,open_ci95,success_pct_mean,success_pct_stddev,success_pct_ci95");
   EXPECT_EQ(rows[1].rfind("8,composition,0,9/9/2,0,1.3690,coba,2,", 0), 0U) << rows[1];
   EXPECT_EQ(rows[2].rfind("8,composition,0,9/9/2,0,1.3690,traderbots,2,", 0), 0U) << rows[2];
   EXPECT_EQ(rows[24].rfind("8,composition,7,2/2/16,7,0.9219,cobos,2,", 0), 0U) << rows[24];
@@ -61,6 +62,25 @@ TEST(SweepCli, WritesOneCsvRowPerPointAndApproach) {
   EXPECT_EQ(rows9[3].rfind("9,mu1,2,300,300,", 0), 0U) << rows9[3];
   EXPECT_TRUE(fs::exists(dir / "fig8.gp"));
   EXPECT_FALSE(fs::exists(dir / "fig8.png"));  // --no-plot
+  // Accounting: the open sites are what NCT and NFT leave of the issued ones,
+  // and the percentage of successful sites lies in [0, 100].
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    std::vector<std::string> cells;
+    std::istringstream row(rows[k]);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 25U) << rows[k];
+    EXPECT_NEAR(std::stod(cells[19]), std::stod(cells[14]) - std::stod(cells[8]) - std::stod(cells[11]), 1e-9) << rows[k];
+    EXPECT_GE(std::stod(cells[22]), 0.0) << rows[k];
+    EXPECT_LE(std::stod(cells[22]), 100.0) << rows[k];
+  }
+  // Figure 8 is the paper's percentage of successful tasks: its panel comes
+  // first (CSV column 23); Figure 9 has only NCT and NFT.
+  const std::string script8 = slurp(dir / "fig8.gp"), script9 = slurp(dir / "fig9.gp");
+  EXPECT_TRUE(contains(script8, "set multiplot layout 1,3 ")) << script8;
+  EXPECT_TRUE(contains(script8, "'successful sites (% of issued), mean ± sd'")) << script8;
+  EXPECT_TRUE(contains(script8, "$23 : NaN):24 with")) << script8;
+  EXPECT_TRUE(contains(script9, "set multiplot layout 1,2 ")) << script9;
+  EXPECT_FALSE(contains(script9, "successful")) << script9;
 }
 
 TEST(SweepCli, ResumesOnlyWhatIsMissingWithTheSameNumbers) {
