@@ -66,11 +66,12 @@ std::string params_text(const sim::AcquaintanceConfig& p) {
 }
 
 std::string evaluations_csv(const std::vector<sim::TuneEvaluation>& evaluations) {
-  std::string csv = "evaluation,mu1,sigma1,tau,nct_mean,nft_mean,objective,standard_error\n";
+  // open_mean last: columns are only added at the end.
+  std::string csv = "evaluation,mu1,sigma1,tau,nct_mean,nft_mean,objective,standard_error,open_mean\n";
   for (std::size_t k = 0; k < evaluations.size(); ++k) {
     const sim::TuneEvaluation& e = evaluations[k];
-    csv += fmt::format("{},{},{},{},{},{},{},{}\n", k, e.params.mu1, e.params.sigma1, e.params.tau, e.nct_mean, e.nft_mean, e.objective,
-                       e.standard_error);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", k, e.params.mu1, e.params.sigma1, e.params.tau, e.nct_mean, e.nft_mean, e.objective,
+                       e.standard_error, e.open_mean);
   }
   return csv;
 }
@@ -111,8 +112,8 @@ int run_tune(const TuneCommandOptions& opt) {
 
   int index = 0;
   const sim::TuneResult result = sim::tune_acquaintance(config, options, [&](const sim::TuneEvaluation& e) {
-    std::cerr << fmt::format("coba tune: evaluation {}: {}: objective {:.3f} ± {:.3f} (nct {:.3f}, nft {:.3f})\n", index++,
-                             params_text(e.params), e.objective, e.standard_error, e.nct_mean, e.nft_mean);
+    std::cerr << fmt::format("coba tune: evaluation {}: {}: objective {:.3f} ± {:.3f} (nct {:.3f}, nft {:.3f}, open {:.3f})\n", index++,
+                             params_text(e.params), e.objective, e.standard_error, e.nct_mean, e.nft_mean, e.open_mean);
   });
   if (!result.ok()) {
     std::cerr << "coba tune: " << result.message << '\n';

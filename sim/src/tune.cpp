@@ -131,13 +131,20 @@ TuneEvaluation evaluate_acquaintance(const SimConfig& config, const Acquaintance
   std::vector<std::uint64_t> seeds;
   for (int k = 0; k < options.runs; ++k) seeds.push_back(options.seed + static_cast<std::uint64_t>(k));
   const std::vector<RunResult> runs = run_many(scenario, seeds, options.steps, options.jobs);
-  std::vector<double> nct, nft, gain;
+  std::vector<double> nct, nft, open, gain;
   for (const RunResult& r : runs) {
     nct.push_back(static_cast<double>(r.stats.nct));
     nft.push_back(static_cast<double>(r.stats.nft));
+    open.push_back(static_cast<double>(r.sites_open));
     gain.push_back(static_cast<double>(r.stats.nct - r.stats.nft));
   }
-  return {params, summarize(nct).mean, summarize(nft).mean, summarize(gain).mean, standard_error(gain), gain};
+  return {.params = params,
+          .nct_mean = summarize(nct).mean,
+          .nft_mean = summarize(nft).mean,
+          .open_mean = summarize(open).mean,
+          .objective = summarize(gain).mean,
+          .standard_error = standard_error(gain),
+          .run_objectives = gain};
 }
 
 TuneResult tune_acquaintance(const SimConfig& config, const TuneOptions& options, const std::function<void(const TuneEvaluation&)>& on_evaluation) {

@@ -144,17 +144,19 @@ TEST(Tune, AnEvaluationIsMeanNctMinusNftOverTheSameSeeds) {
   SimConfig coba = c;
   coba.acquaintance = params;
   coba.approach = Approach::Coba;
-  double nct = 0.0, nft = 0.0;
+  double nct = 0.0, nft = 0.0, open = 0.0;
   std::vector<double> gains;
   for (int k = 0; k < o.runs; ++k) {
     const RunResult r = run_simulation(coba, {.seed = o.seed + static_cast<std::uint64_t>(k), .steps = o.steps, .trace = false});
     nct += static_cast<double>(r.stats.nct);
     nft += static_cast<double>(r.stats.nft);
+    open += static_cast<double>(r.sites_open);
     gains.push_back(static_cast<double>(r.stats.nct - r.stats.nft));
   }
   EXPECT_EQ(e.run_objectives, gains);
   EXPECT_DOUBLE_EQ(e.nct_mean, nct / o.runs);
   EXPECT_DOUBLE_EQ(e.nft_mean, nft / o.runs);
+  EXPECT_DOUBLE_EQ(e.open_mean, open / o.runs);
   EXPECT_DOUBLE_EQ(e.objective, (nct - nft) / o.runs);
   double sq = 0.0;
   for (const double g : gains) sq += (g - e.objective) * (g - e.objective);

@@ -90,7 +90,7 @@ TEST(TuneCli, PrintsStartBestAndStatsAndWritesTheTunedConfig) {
   std::istringstream rows(table);
   std::string header;
   std::getline(rows, header);
-  EXPECT_EQ(header, "evaluation,mu1,sigma1,tau,nct_mean,nft_mean,objective,standard_error");
+  EXPECT_EQ(header, "evaluation,mu1,sigma1,tau,nct_mean,nft_mean,objective,standard_error,open_mean");
   int count = 0;
   for (std::string row; std::getline(rows, row);) ++count;
   EXPECT_EQ(count * 3, std::stoi(line_value(r.output, "simulated_runs")));

@@ -68,13 +68,14 @@ struct TuneEvaluation {
   AcquaintanceConfig params;
   double nct_mean = 0.0;
   double nft_mean = 0.0;
+  double open_mean = 0.0;       ///< sites still open at the end (neither NCT nor NFT)
   double objective = 0.0;       ///< mean over the K runs of NCT − NFT
   double standard_error = 0.0;  ///< of that mean: sample stddev of NCT − NFT over √K
   std::vector<double> run_objectives;  ///< NCT − NFT of run k (seed base + k)
   friend bool operator==(const TuneEvaluation& a, const TuneEvaluation& b) {
     // Spelt out: AcquaintanceConfig has no operator==.
     return a.params.mu1 == b.params.mu1 && a.params.sigma1 == b.params.sigma1 && a.params.tau == b.params.tau && a.nct_mean == b.nct_mean &&
-           a.nft_mean == b.nft_mean && a.objective == b.objective && a.standard_error == b.standard_error && a.run_objectives == b.run_objectives;
+           a.nft_mean == b.nft_mean && a.open_mean == b.open_mean && a.objective == b.objective && a.standard_error == b.standard_error && a.run_objectives == b.run_objectives;
   }
 };
 
