@@ -58,12 +58,9 @@ std::string run_json(const RunResult& result, Approach approach, std::optional<s
   doc["seed"] = result.seed;
   doc["steps"] = h.steps;
   for (const auto& [name, value] : headline_items(h)) {
-    if (name == "open" && !h.success_pct) {
-      doc["open"] = stat_json(value);
-      doc["success_pct"] = nullptr;
-      continue;
-    }
     doc[name] = stat_json(value);
+    // success_pct follows open, null when no site was issued (headline_items leaves it out).
+    if (name == "open" && !h.success_pct) doc["success_pct"] = nullptr;
   }
   nlohmann::ordered_json stats = nlohmann::ordered_json::object();
   for (const auto& [name, value] : stat_items(result)) stats[name] = stat_json(value);
