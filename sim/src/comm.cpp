@@ -1,7 +1,10 @@
 #include "coba/sim/comm.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <utility>
 
 #include "coba/sim/random.hpp"
 
@@ -54,27 +57,55 @@ std::vector<int> Topology::members_of(int r) const {
   return out;
 }
 
-Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm) {
+void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out) {
   const int n = static_cast<int>(positions.size());
-  Topology t;
-  t.neighbours.assign(positions.size(), {});
+  out.neighbours.resize(positions.size());
+  for (std::vector<int>& list : out.neighbours) list.clear();  // keeps their capacity: no allocation per step
+  out.components = 0;
   DisjointSets sets(n);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       if (!hears(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)], comm)) continue;
-      t.neighbours[static_cast<std::size_t>(i)].push_back(j);
-      t.neighbours[static_cast<std::size_t>(j)].push_back(i);
+      out.neighbours[static_cast<std::size_t>(i)].push_back(j);
+      out.neighbours[static_cast<std::size_t>(j)].push_back(i);
       sets.unite(i, j);
     }
   }
   // Robot j receives its smaller neighbours (as the outer loop reaches them)
   // before its larger ones: every list ascends.
-  t.component.resize(positions.size());
+  out.component.resize(positions.size());
   for (int i = 0; i < n; ++i) {
-    t.component[static_cast<std::size_t>(i)] = sets.find(i);
-    if (t.component[static_cast<std::size_t>(i)] == i) ++t.components;
+    out.component[static_cast<std::size_t>(i)] = sets.find(i);
+    if (out.component[static_cast<std::size_t>(i)] == i) ++out.components;
   }
+}
+
+Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm) {
+  Topology t;
+  compute_topology(positions, comm, t);
   return t;
+}
+
+std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const Topology& after) {
+  std::vector<int> changed;
+  if (before.component == after.component) return changed;  // canonical labels: the same partition
+  const std::size_t n = after.component.size();
+  // Robot r keeps its sub-network iff the robots sharing its old label and
+  // its new one are all of its old sub-network and all of its new one.
+  std::vector<int> old_size(n, 0), new_size(n, 0);
+  std::map<std::pair<int, int>, int> both;
+  for (std::size_t r = 0; r < n; ++r) {
+    ++old_size[static_cast<std::size_t>(before.component[r])];
+    ++new_size[static_cast<std::size_t>(after.component[r])];
+    ++both[{before.component[r], after.component[r]}];
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    const int shared = both[{before.component[r], after.component[r]}];
+    if (shared != old_size[static_cast<std::size_t>(before.component[r])] || shared != new_size[static_cast<std::size_t>(after.component[r])]) {
+      changed.push_back(static_cast<int>(r));
+    }
+  }
+  return changed;
 }
 
 double delivery_probability(const Topology& topology, const std::vector<model::Point2>& positions, int from, int to, const CommConfig& comm) {

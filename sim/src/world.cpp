@@ -78,26 +78,17 @@ void World::explore() {
 }
 
 void World::update_topology(Trace& trace) {
-  Topology next = compute_topology(positions_, config_.comm);
-  moved_subnetwork_.clear();
-  // Labels are canonical (smallest member), so equal vectors are equal partitions.
-  if (next.component != topology_.component) {
-    const std::size_t n = robots_.size();
-    for (std::size_t r = 0; r < n; ++r) {
-      bool changed = false;
-      for (std::size_t j = 0; j < n && !changed; ++j) {
-        changed = (topology_.component[r] == topology_.component[j]) != (next.component[r] == next.component[j]);
-      }
-      if (!changed) continue;
-      moved_subnetwork_.push_back(static_cast<int>(r));
-      const auto size = std::count(next.component.begin(), next.component.end(), next.component[r]);
-      trace.add({.step = now_, .kind = EventKind::SubnetworkChanged, .robot = static_cast<int>(r), .other = next.component[r],
-                 .value = static_cast<double>(size)});
-    }
-    stats_.subnetwork_changes += static_cast<std::int64_t>(moved_subnetwork_.size());
+  // Three buffers in turn (previous, current, next): no allocation per step.
+  compute_topology(positions_, config_.comm, next_topology_);
+  moved_subnetwork_ = robots_whose_subnetwork_changed(topology_, next_topology_);
+  for (const int r : moved_subnetwork_) {
+    const int label = next_topology_.component[static_cast<std::size_t>(r)];
+    const auto size = std::count(next_topology_.component.begin(), next_topology_.component.end(), label);
+    trace.add({.step = now_, .kind = EventKind::SubnetworkChanged, .robot = r, .other = label, .value = static_cast<double>(size)});
   }
-  previous_topology_ = std::move(topology_);
-  topology_ = std::move(next);
+  stats_.subnetwork_changes += static_cast<std::int64_t>(moved_subnetwork_.size());
+  std::swap(previous_topology_, topology_);
+  std::swap(topology_, next_topology_);
   stats_.subnetworks_sum += topology_.components;
 }
 

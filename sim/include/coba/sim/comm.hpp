@@ -36,8 +36,14 @@ struct Topology {
   [[nodiscard]] std::vector<int> members_of(int r) const;
 };
 
-/// Union-find over every hearing pair.
+/// Union-find over every hearing pair. `out` is overwritten, its lists'
+/// capacity kept (a step allocates nothing).
+void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out);
 [[nodiscard]] Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm);
+
+/// The robots (ascending) whose sub-network is not the same set of robots in
+/// `after` as in `before` (both of the same team): O(n log n).
+[[nodiscard]] std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const Topology& after);
 
 /// The probability that a message from `from` reaches `to`: the product of
 /// 1 − loss over the hops of the shortest hop path in the sub-network (ties to

@@ -94,6 +94,7 @@ class World {
   std::vector<int> open_sites_;  ///< Waiting or Discovered, ascending
   Topology topology_;
   Topology previous_topology_;
+  Topology next_topology_;  ///< scratch of update_topology()
   std::vector<int> discovered_now_;
   std::vector<int> moved_subnetwork_;
   WorldStats stats_;
