@@ -142,9 +142,11 @@ void read_doc(const json& doc, SimConfig& c) {
     r.number("tau", c.acquaintance.tau);
   }
   if (const json* s = root.find("site")) {
-    const ObjectReader r(*s, "/site", {"deadline", "scatter", "durations"});
+    const ObjectReader r(*s, "/site", {"deadline", "scatter", "urgent_fraction", "urgent_wait", "durations"});
     r.number("deadline", c.site.deadline);
     r.number("scatter", c.site.scatter);
+    r.number("urgent_fraction", c.site.urgent_fraction);
+    r.whole("urgent_wait", c.site.urgent_wait);
     if (const json* d = r.find("durations")) {
       const ObjectReader dr(*d, "/site/durations", {"find", "garbage", "obstacles", "push", "transport"});
       dr.range("find", c.site.find);
@@ -246,6 +248,8 @@ std::vector<model::Problem> validate(const SimConfig& c) {
   if (!(c.acquaintance.tau > 0.0 && c.acquaintance.tau < 1.0)) out.push_back({"/acquaintance/tau", "must lie in (0, 1)"});
   positive(out, c.site.deadline, "/site/deadline");
   if (c.site.scatter < 0.0) out.push_back({"/site/scatter", "must be >= 0"});
+  if (!(c.site.urgent_fraction >= 0.0 && c.site.urgent_fraction <= 1.0)) out.push_back({"/site/urgent_fraction", "must lie in [0, 1]"});
+  if (c.site.urgent_wait < 0) out.push_back({"/site/urgent_wait", "must be >= 0"});
   check_range(out, c.site.find, "/site/durations/find");
   check_range(out, c.site.garbage, "/site/durations/garbage");
   check_range(out, c.site.obstacles, "/site/durations/obstacles");
@@ -307,6 +311,8 @@ std::string write_config(const SimConfig& c) {
   doc["acquaintance"] = {{"mu1", c.acquaintance.mu1}, {"sigma1", c.acquaintance.sigma1}, {"tau", c.acquaintance.tau}};
   doc["site"] = {{"deadline", c.site.deadline},
                  {"scatter", c.site.scatter},
+                 {"urgent_fraction", c.site.urgent_fraction},
+                 {"urgent_wait", c.site.urgent_wait},
                  {"durations",
                   {{"find", range(c.site.find)},
                    {"garbage", range(c.site.garbage)},

@@ -221,8 +221,18 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
   trace.add({.step = world.now(), .kind = EventKind::AuctionOpened, .site = s, .robot = a, .value = static_cast<double>(included.size())});
   const heuristic::HeuristicResult result = clear(world, a, included, site_task_tree(site, now), "site" + std::to_string(s));
   if (result.status != heuristic::AllocationStatus::Allocated) {
-    ++(result.reason == heuristic::FailureReason::CandidateAbsent ? stats_.auctions_candidate_absent : stats_.auctions_failed_other);
+    const bool absent = result.reason == heuristic::FailureReason::CandidateAbsent;
+    ++(absent ? stats_.auctions_candidate_absent : stats_.auctions_failed_other);
+    const bool def3 = absent && team_could_take(world);
+    if (absent) ++(def3 ? stats_.candidate_absent : stats_.no_capable_robot);
     trace.add({.step = world.now(), .kind = EventKind::AuctionFailed, .site = s, .robot = a});
+    // Readings A2: an urgent site's candidate-absent round fails it once its
+    // wait is spent; it holds no robot (a round is held only when it does
+    // not), and release() frees any all the same, as a closed site's.
+    if (def3 && site.urgent && world.now() - site.discovered_at >= config_.site.urgent_wait && world.fail_at_allocation(s, trace)) {
+      release(world, s, false);
+      st.tracked = false;
+    }
     return;
   }
   ++stats_.auctions_allocated;
@@ -259,6 +269,17 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
     st.tasks.push_back(enqueue(world, m.task, trace));
     awards_now_.push_back(m.record);
   }
+}
+
+bool Coordinator::team_could_take(const World& world) const {
+  std::array<bool, kLeafCount> can{};
+  for (std::size_t r = 0; r < queues_.size(); ++r) {
+    if (!queues_[r].empty()) continue;
+    for (int l = 0; l < kLeafCount; ++l) can[static_cast<std::size_t>(l)] = can[static_cast<std::size_t>(l)] || type_can(world.robots()[r].type, static_cast<Leaf>(l));
+  }
+  const auto has = [&](Leaf l) { return can[static_cast<std::size_t>(l)]; };
+  // AND{find, OR{AND{garbage, obstacles}, push}, transport} (site.hpp).
+  return has(Leaf::Find) && has(Leaf::Transport) && (has(Leaf::Push) || (has(Leaf::Garbage) && has(Leaf::Obstacles)));
 }
 
 bool Coordinator::subcontract(World& world, int rejected, Trace& trace) {

@@ -48,6 +48,14 @@ std::vector<std::pair<std::string, double>> stat_items(const RunResult& r) {
       {"messages_obsolete", d(c.messages_obsolete)},
       {"messages_sent", d(c.messages.sent)},
       {"messages_lost", d(c.messages.lost)},
+      // Urgency (docs/sim.md, readings A1, A2, M2): appended, so that the
+      // items above keep their places.
+      {"sites_urgent", d(s.sites_urgent)},
+      {"nft_allocation", d(s.nft_allocation)},
+      {"nft_deadline", d(s.nft_deadline)},
+      {"nft_undiscovered", d(s.nft_undiscovered)},
+      {"candidate_absent", d(c.candidate_absent)},
+      {"no_capable_robot", d(c.no_capable_robot)},
   };
 }
 

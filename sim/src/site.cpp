@@ -82,6 +82,9 @@ Site make_site(int id, std::int64_t now, const SimConfig& config, std::mt19937_6
                      std::clamp(s.centre.y + r * std::sin(angle), 0.0, config.height)};
     s.duration[k] = uniform(rng, ranges[k]->min, ranges[k]->max);
   }
+  // Last: the draws above do not depend on urgency (approaches stay paired
+  // with and without it).
+  s.urgent = bernoulli(rng, config.site.urgent_fraction);
   return s;
 }
 

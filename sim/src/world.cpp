@@ -65,6 +65,7 @@ void World::arrive(Trace& trace) {
     sites_.push_back(make_site(id, now_, config_, shape));
     open_sites_.push_back(id);
     ++stats_.sites_issued;
+    stats_.sites_urgent += sites_.back().urgent ? 1 : 0;
     trace.add({.step = now_, .kind = EventKind::SiteArrived, .site = id, .x = sites_.back().centre.x, .y = sites_.back().centre.y});
   }
 }
@@ -131,10 +132,23 @@ bool World::complete_site(int id, Trace& trace) {
   return true;
 }
 
+bool World::fail_at_allocation(int id, Trace& trace) {
+  Site& site = sites_[static_cast<std::size_t>(id)];
+  if (site.status != SiteStatus::Discovered) return false;
+  site.status = SiteStatus::Failed;
+  site.closed_at = now_;
+  ++stats_.nft;
+  ++stats_.nft_allocation;
+  std::erase(open_sites_, id);
+  trace.add({.step = now_, .kind = EventKind::SiteFailed, .site = id, .value = 1.0});
+  return true;
+}
+
 void World::end_step(Trace& trace) {
   std::erase_if(open_sites_, [&](int id) {
     Site& site = sites_[static_cast<std::size_t>(id)];
     if (static_cast<double>(now_) < site.deadline) return false;
+    ++(site.status == SiteStatus::Waiting ? stats_.nft_undiscovered : stats_.nft_deadline);
     site.status = SiteStatus::Failed;
     site.closed_at = now_;
     ++stats_.nft;

@@ -2,6 +2,8 @@
 // and the JSON path.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "coba/sim/config.hpp"
 
 namespace coba::sim {
@@ -32,6 +34,15 @@ TEST(SimConfig, Table1FileHoldsTheDefaults) {
   EXPECT_EQ(r.config.comm.sigma2_squared, 10.0);
   EXPECT_EQ(r.config.width, 400.0);
   EXPECT_EQ(r.config.steps, 100000);
+}
+
+TEST(SimConfig, UrgentFileIsTable1WithEverySiteUrgentAndNoWait) {
+  const ConfigRead r = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/urgent.json");
+  ASSERT_TRUE(r.ok()) << r.describe();
+  SimConfig expected;
+  expected.site.urgent_fraction = 1.0;
+  expected.site.urgent_wait = 0;
+  EXPECT_EQ(write_config(r.config), write_config(expected));
 }
 
 TEST(SimConfig, WrittenConfigReadsBackTheSame) {
@@ -96,6 +107,43 @@ TEST(SimConfig, ValuesOutOfRangeAreAllReportedWithTheirPaths) {
             "cfg.json: at /communication/sigma2_squared: must be > 0\n"
             "cfg.json: at /acquaintance/tau: must lie in (0, 1)\n"
             "cfg.json: at /site/durations/push/1: must be >= the minimum");
+}
+
+TEST(SimConfig, UrgencyMembersAreReadWrittenAndCheckedWithTheirPaths) {
+  // Defaults: the model before issue 19 (nothing urgent, no wait).
+  EXPECT_EQ(SimConfig{}.site.urgent_fraction, 0.0);
+  EXPECT_EQ(SimConfig{}.site.urgent_wait, 0);
+  const ConfigRead r = parse_config(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": 0.25, "urgent_wait": 120}})", "mem");
+  ASSERT_TRUE(r.ok()) << r.describe();
+  EXPECT_EQ(r.config.site.urgent_fraction, 0.25);
+  EXPECT_EQ(r.config.site.urgent_wait, 120);
+  const ConfigRead back = parse_config(write_config(r.config), "mem");
+  ASSERT_TRUE(back.ok()) << back.describe();
+  EXPECT_EQ(back.config.site.urgent_fraction, 0.25);
+  EXPECT_EQ(back.config.site.urgent_wait, 120);
+  EXPECT_NE(write_config(r.config), write_config(SimConfig{}));  // so the sweep's fingerprint sees them
+  // Wrong types.
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": "all"}})"),
+            "cfg.json: at /site/urgent_fraction: expected a number, found a string");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": true}})"),
+            "cfg.json: at /site/urgent_fraction: expected a number, found a boolean");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_wait": 1.5}})"),
+            "cfg.json: at /site/urgent_wait: expected an integer, found a number");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_wait": "soon"}})"),
+            "cfg.json: at /site/urgent_wait: expected an integer, found a string");
+  // Out of range: every one reported.
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": 1.5, "urgent_wait": -1}})"),
+            "cfg.json: at /site/urgent_fraction: must lie in [0, 1]\n"
+            "cfg.json: at /site/urgent_wait: must be >= 0");
+  EXPECT_EQ(first_error(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": -0.01}})"),
+            "cfg.json: at /site/urgent_fraction: must lie in [0, 1]");
+  SimConfig nan;
+  nan.site.urgent_fraction = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_EQ(validate(nan).size(), 1U);
+  EXPECT_EQ(validate(nan)[0].path, "/site/urgent_fraction");
+  // The bounds themselves are fine.
+  EXPECT_TRUE(parse_config(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": 1, "urgent_wait": 0}})", "mem").ok());
+  EXPECT_TRUE(parse_config(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": 0}})", "mem").ok());
 }
 
 TEST(SimConfig, MissingFileIsAnInputError) {

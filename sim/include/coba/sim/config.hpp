@@ -78,10 +78,20 @@ struct DurationRange {
 /// One site's task tree (docs/sim.md): AND{find, clear, transport}, clear =
 /// OR{sweep = AND{garbage, obstacles}, push}. Invariants: deadline > 0 (steps
 /// after arrival); scatter >= 0 (leaf locations lie within it of the centre);
-/// every range as DurationRange says.
+/// every range as DurationRange says; 0 <= urgent_fraction <= 1;
+/// urgent_wait >= 0.
+///
+/// Urgency (docs/sim.md, readings A2, M2; an ablation switch whose default
+/// keeps the model before issue 19): each site is urgent with probability
+/// urgent_fraction, drawn last from its own stream so that no other draw of
+/// the site changes. An urgent site whose allocation round is candidate
+/// absent (Def. 3) at or after discovered_at + urgent_wait fails at
+/// allocation; a non-urgent one is auctioned again, as every site was before.
 struct SiteConfig {
   double deadline = 3000.0;
   double scatter = 10.0;
+  double urgent_fraction = 0.0;      ///< share of sites that are urgent; 0: none (the model before issue 19)
+  std::int64_t urgent_wait = 0;      ///< steps after discovery before a candidate-absent round fails an urgent site
   DurationRange find{40.0, 80.0};
   DurationRange garbage{80.0, 160.0};
   DurationRange obstacles{80.0, 160.0};

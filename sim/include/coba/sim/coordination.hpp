@@ -115,8 +115,15 @@ struct AwardRecord {
 struct CoordinationStats {
   std::int64_t auctions = 0;
   std::int64_t auctions_allocated = 0;
-  std::int64_t auctions_candidate_absent = 0;
+  std::int64_t auctions_candidate_absent = 0;  ///< site rounds the clearing failed for want of a bid on some leaf of every solution tree
   std::int64_t auctions_failed_other = 0;  ///< robot conflict or temporal
+  /// Of auctions_candidate_absent (their sum): the rounds that are candidate
+  /// absent as Def. 3 defines it — the whole team holds, for every leaf of
+  /// some solution tree, a robot that could bid on it (idle, of a capable
+  /// type), so only the auction's reach failed — and the rest, where no robot
+  /// of the team could take the site either (docs/sim.md, reading A1).
+  std::int64_t candidate_absent = 0;
+  std::int64_t no_capable_robot = 0;
   std::int64_t bidders = 0;                ///< Σ over auctions of robots whose bids reached the auctioneer
   std::int64_t awards = 0;
   std::int64_t indirect_awards = 0;
@@ -189,6 +196,10 @@ class Coordinator {
   /// Puts a made task in its holder's queue; returns its index.
   int enqueue(World& world, const Task& task, Trace& trace);
   void auction(World& world, int site, Trace& trace);
+  /// Def. 3's ⋃A_R ≠ ∅: some solution tree of a site has, for each of its
+  /// leaves, a robot of the whole team that could bid on it today (an empty
+  /// queue, a type that can do it), wherever it is. No message is sent.
+  [[nodiscard]] bool team_could_take(const World& world) const;
   /// The relay's sub-auction of the rejected task `rejected`; false when nobody took it.
   bool subcontract(World& world, int rejected, Trace& trace);
   void execute(World& world, Trace& trace);

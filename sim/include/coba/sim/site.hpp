@@ -35,7 +35,7 @@ enum class SiteStatus {
   Waiting,     ///< issued, not yet discovered by any robot
   Discovered,  ///< a robot found it; its tree is being allocated or executed
   Completed,   ///< its tree was done before the deadline (counts toward NCT)
-  Failed,      ///< its deadline passed first (counts toward NFT)
+  Failed,      ///< its deadline passed first, or (urgent) its allocation failed (counts toward NFT)
 };
 [[nodiscard]] const char* to_string(SiteStatus status);
 
@@ -54,9 +54,12 @@ struct Site {
   int finder = -1;
   std::int64_t discovered_at = -1;
   std::int64_t closed_at = -1;
+  bool urgent = false;  ///< SiteConfig::urgent_fraction: a candidate-absent round fails it (docs/sim.md)
 };
 
 /// A new site arriving at step `now`, drawn from `rng` (its own stream).
+/// Whether it is urgent is drawn last, so the centre, leaves and durations
+/// are the same whatever SiteConfig::urgent_fraction is.
 [[nodiscard]] Site make_site(int id, std::int64_t now, const SimConfig& config, std::mt19937_64& rng);
 
 /// The site's task tree with times relative to `now` (the auction's time

@@ -16,7 +16,7 @@ enum class EventKind {
   SiteArrived,        ///< site, x, y (its centre)
   SiteDiscovered,     ///< site, robot (the finder)
   SiteCompleted,      ///< site
-  SiteFailed,         ///< site (deadline passed)
+  SiteFailed,         ///< site; value 1: failed at allocation (an urgent site, candidate absent), else its deadline passed
   SubnetworkChanged,  ///< robot, other (the smallest member of its new sub-network), value (its size)
   AuctionOpened,      ///< site, robot (the auctioneer), value (robots it reached)
   AuctionFailed,      ///< site, robot (the auctioneer)

@@ -31,13 +31,19 @@ struct Robot {
   int task = -1;  ///< index into the coordinator's task list, -1 when idle
 };
 
-/// Counters of a run, printed `name: value`. Invariant: nct + nft <= sites_issued.
+/// Counters of a run, printed `name: value`. Invariants: nct + nft <=
+/// sites_issued (the rest are open); nft == nft_allocation + nft_deadline +
+/// nft_undiscovered.
 struct WorldStats {
   std::int64_t steps = 0;
   std::int64_t sites_issued = 0;
   std::int64_t sites_discovered = 0;
+  std::int64_t sites_urgent = 0;  ///< issued sites drawn urgent (SiteConfig::urgent_fraction)
   std::int64_t nct = 0;  ///< sites completed by their deadline
-  std::int64_t nft = 0;  ///< sites whose deadline passed first (found or not)
+  std::int64_t nft = 0;  ///< sites failed: at allocation (urgent) or by their deadline (found or not)
+  std::int64_t nft_allocation = 0;    ///< urgent sites whose candidate-absent round failed them (readings A2, M2)
+  std::int64_t nft_deadline = 0;      ///< discovered sites whose deadline passed first
+  std::int64_t nft_undiscovered = 0;  ///< sites whose deadline passed before any robot found them
   std::int64_t subnetwork_changes = 0;  ///< robot-steps at which a robot's sub-network changed
   double subnetworks_sum = 0.0;         ///< Σ over steps of the number of sub-networks
 };
@@ -55,6 +61,10 @@ class World {
   /// Marks a discovered site completed at the current step (NCT).
   /// False (and nothing changes) unless the site is Discovered and its deadline not passed.
   bool complete_site(int site, Trace& trace);
+  /// Marks a discovered site failed at allocation at the current step (NFT,
+  /// nft_allocation): an urgent site whose round was candidate absent. False
+  /// (and nothing changes) unless the site is Discovered.
+  bool fail_at_allocation(int site, Trace& trace);
 
   [[nodiscard]] std::int64_t now() const { return now_; }
   [[nodiscard]] const SimConfig& config() const { return config_; }
