@@ -107,9 +107,9 @@ def instances(robots=_SIZES["robots"][0], nodes=_SIZES["nodes"][0], subnetworks=
 
 def _reference_allocations(instance):
     """The allocations coba itself finds for the instance: the exact optimum
-    and each heuristic's (those that allocate)."""
+    (or the best found in 10 s) and each heuristic's (those that allocate)."""
     found = []
-    result = coba.solve(instance)
+    result = coba.solve(instance, time_limit=10.0)  # a large instance: the incumbent will do
     if result.allocation is not None:
         found.append(result.allocation.to_dict())
     for method in ("coba", "greedy", "traderbots", "cobos"):
