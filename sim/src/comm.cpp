@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <span>
 #include <utility>
 
 #include "coba/sim/random.hpp"
@@ -57,22 +58,75 @@ std::vector<int> Topology::members_of(int r) const {
   return out;
 }
 
-void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out) {
+void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out, TopologyGrid& grid) {
   const int n = static_cast<int>(positions.size());
-  out.neighbours.resize(positions.size());
-  for (std::vector<int>& list : out.neighbours) list.clear();  // keeps their capacity: no allocation per step
   out.components = 0;
+  out.positions.assign(positions.begin(), positions.end());  // keeps its capacity
   DisjointSets sets(n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (!hears(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)], comm)) continue;
-      out.neighbours[static_cast<std::size_t>(i)].push_back(j);
-      out.neighbours[static_cast<std::size_t>(j)].push_back(i);
-      sets.unite(i, j);
+  const auto unite_if_heard = [&](int i, int j) {
+    if (hears(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)], comm)) sets.unite(i, j);
+  };
+  if (!(comm.mu2 > 0.0) || !std::isfinite(comm.mu2)) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) unite_if_heard(i, j);
+    }
+  } else {
+    // Cells μ₂/√2 wide: two robots of one cell hear each other (the cell's
+    // diagonal is μ₂), and robots that hear each other are at most two cells
+    // apart. So each cell is one union, and two nearby cells need one heard
+    // pair between them, not every pair.
+    // A hair narrower, so that rounding can never put two robots more than μ₂
+    // apart in one cell.
+    const double side = comm.mu2 / std::sqrt(2.0) * (1.0 - 1e-9);
+    grid.key.resize(positions.size());
+    grid.order.resize(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const auto cx = static_cast<std::int64_t>(std::floor(positions[i].x / side));
+      const auto cy = static_cast<std::int64_t>(std::floor(positions[i].y / side));
+      grid.key[i] = {cx, cy};
+      grid.order[i] = static_cast<int>(i);
+    }
+    std::sort(grid.order.begin(), grid.order.end(), [&](int a, int b) {
+      return std::pair(grid.key[static_cast<std::size_t>(a)], a) < std::pair(grid.key[static_cast<std::size_t>(b)], b);
+    });
+    grid.cells.clear();
+    grid.start.clear();
+    for (std::size_t k = 0; k < grid.order.size(); ++k) {
+      const auto& key = grid.key[static_cast<std::size_t>(grid.order[k])];
+      if (grid.cells.empty() || grid.cells.back() != key) {
+        grid.cells.push_back(key);
+        grid.start.push_back(static_cast<int>(k));
+      }
+    }
+    grid.start.push_back(n);
+    const auto members = [&](std::size_t c) {
+      return std::span<const int>(grid.order.data() + grid.start[c], grid.order.data() + grid.start[c + 1]);
+    };
+    for (std::size_t c = 0; c < grid.cells.size(); ++c) {
+      const std::span<const int> in = members(c);
+      for (const int r : in.subspan(1)) sets.unite(in[0], r);
+    }
+    for (std::size_t c = 0; c < grid.cells.size(); ++c) {
+      const auto [cx, cy] = grid.cells[c];
+      for (std::int64_t dy = 0; dy <= 2; ++dy) {
+        for (std::int64_t dx = -2; dx <= 2; ++dx) {
+          if (dy == 0 && dx <= 0) continue;  // each pair of cells once
+          const std::pair<std::int64_t, std::int64_t> other{cx + dx, cy + dy};
+          const auto found = std::lower_bound(grid.cells.begin(), grid.cells.end(), other);
+          if (found == grid.cells.end() || *found != other) continue;
+          const std::span<const int> a = members(c), b = members(static_cast<std::size_t>(found - grid.cells.begin()));
+          if (sets.find(a[0]) == sets.find(b[0])) continue;
+          bool joined = false;
+          for (std::size_t i = 0; i < a.size() && !joined; ++i) {
+            for (std::size_t j = 0; j < b.size() && !joined; ++j) {
+              joined = hears(positions[static_cast<std::size_t>(a[i])], positions[static_cast<std::size_t>(b[j])], comm);
+            }
+          }
+          if (joined) sets.unite(a[0], b[0]);
+        }
+      }
     }
   }
-  // Robot j receives its smaller neighbours (as the outer loop reaches them)
-  // before its larger ones: every list ascends.
   out.component.resize(positions.size());
   for (int i = 0; i < n; ++i) {
     out.component[static_cast<std::size_t>(i)] = sets.find(i);
@@ -82,7 +136,8 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
 
 Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm) {
   Topology t;
-  compute_topology(positions, comm, t);
+  TopologyGrid grid;
+  compute_topology(positions, comm, t, grid);
   return t;
 }
 
@@ -111,17 +166,24 @@ std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const T
 double delivery_probability(const Topology& topology, const std::vector<model::Point2>& positions, int from, int to, const CommConfig& comm) {
   if (from == to) return 1.0;
   if (!topology.same_subnetwork(from, to)) return 0.0;
-  // Breadth-first from the sender; neighbours ascend, so ties go to lower indices.
-  std::vector<int> previous(positions.size(), -1);
+  // Breadth-first from the sender over who hears whom, each robot's
+  // neighbours in ascending order, so ties go to lower indices.
+  const std::size_t n = positions.size();
+  std::vector<int> previous(n, -1);
   std::vector<int> queue{from};
   previous[static_cast<std::size_t>(from)] = from;
   for (std::size_t head = 0; head < queue.size() && previous[static_cast<std::size_t>(to)] < 0; ++head) {
-    for (const int next : topology.neighbours[static_cast<std::size_t>(queue[head])]) {
-      if (previous[static_cast<std::size_t>(next)] >= 0) continue;
-      previous[static_cast<std::size_t>(next)] = queue[head];
-      queue.push_back(next);
+    const auto u = static_cast<std::size_t>(queue[head]);
+    for (std::size_t next = 0; next < n; ++next) {
+      if (previous[next] >= 0 || topology.component[next] != topology.component[u] ||
+          !hears(topology.positions[u], topology.positions[next], comm)) {
+        continue;
+      }
+      previous[next] = queue[head];
+      queue.push_back(static_cast<int>(next));
     }
   }
+  if (previous[static_cast<std::size_t>(to)] < 0) return 0.0;  // not reached: cannot be, labels are of hearing
   double p = 1.0;
   for (int at = to; at != from; at = previous[static_cast<std::size_t>(at)]) {
     p *= 1.0 - packet_loss(model::distance(positions[static_cast<std::size_t>(at)], positions[static_cast<std::size_t>(previous[static_cast<std::size_t>(at)])]), comm);

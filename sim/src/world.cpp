@@ -80,7 +80,7 @@ void World::explore() {
 
 void World::update_topology(Trace& trace) {
   // Three buffers in turn (previous, current, next): no allocation per step.
-  compute_topology(positions_, config_.comm, next_topology_);
+  compute_topology(positions_, config_.comm, next_topology_, grid_);
   moved_subnetwork_ = robots_whose_subnetwork_changed(topology_, next_topology_);
   for (const int r : moved_subnetwork_) {
     const int label = next_topology_.component[static_cast<std::size_t>(r)];

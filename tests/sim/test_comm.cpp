@@ -79,10 +79,7 @@ RC_GTEST_PROP(Topology, ComponentsAreTheClosureOfHearing, ()) {
     for (int j = 0; j < n; ++j) {
       const auto uj = static_cast<std::size_t>(j);
       RC_ASSERT(t.same_subnetwork(i, j) == reach[ui][uj]);
-      const bool listed = std::binary_search(t.neighbours[ui].begin(), t.neighbours[ui].end(), j);
-      RC_ASSERT(listed == (i != j && hears(pos[ui], pos[uj], comm)));
     }
-    RC_ASSERT(std::is_sorted(t.neighbours[ui].begin(), t.neighbours[ui].end()));
   }
   RC_ASSERT(t.components == labels);
 }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "coba/model/indexed.hpp"
@@ -22,23 +23,34 @@ namespace coba::sim {
 /// arrive than not: distance <= μ₂ (loss <= 1/2). Symmetric by construction.
 [[nodiscard]] bool hears(model::Point2 a, model::Point2 b, const CommConfig& comm);
 
-/// Who hears whom at one step and the sub-networks it makes.
-/// Invariants: neighbours[i] ascending, i ∉ neighbours[i], j ∈ neighbours[i] ⇔
-/// i ∈ neighbours[j]; component[i] is the smallest robot index of i's
-/// connected component (so labels are canonical); components == number of
-/// distinct labels.
+/// The sub-networks of one step: the connected components of who hears whom
+/// (hears()) at the robots' positions then. Invariants: component[i] is the
+/// smallest robot index of i's connected component (so labels are
+/// canonical); components == number of distinct labels; positions.size() ==
+/// component.size().
 struct Topology {
-  std::vector<std::vector<int>> neighbours;
   std::vector<int> component;
+  std::vector<model::Point2> positions;  ///< where the robots were: who heard whom is decided here
   int components = 0;
   [[nodiscard]] bool same_subnetwork(int a, int b) const { return component[static_cast<std::size_t>(a)] == component[static_cast<std::size_t>(b)]; }
   /// The members of robot r's sub-network, ascending (r included).
   [[nodiscard]] std::vector<int> members_of(int r) const;
 };
 
-/// Union-find over every hearing pair. `out` is overwritten, its lists'
-/// capacity kept (a step allocates nothing).
-void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out);
+/// The buffers compute_topology() reuses from step to step: robots by cell
+/// of a grid μ₂/√2 wide. No invariant between calls.
+struct TopologyGrid {
+  std::vector<std::pair<std::int64_t, std::int64_t>> key;    ///< robot → its cell
+  std::vector<int> order;                                     ///< robots by cell, then index
+  std::vector<std::pair<std::int64_t, std::int64_t>> cells;  ///< the occupied cells, sorted
+  std::vector<int> start;                                     ///< cell c holds order[start[c] .. start[c+1])
+};
+
+/// Union-find through a grid of cells μ₂/√2 wide: a cell's robots are one
+/// union, and two cells at most two apart are joined by the first pair found
+/// that hears each other: far fewer distance tests than every pair when
+/// robots crowd (Table 1: ~56 neighbours a robot). `out` is overwritten.
+void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out, TopologyGrid& grid);
 [[nodiscard]] Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm);
 
 /// The robots (ascending) whose sub-network is not the same set of robots in
@@ -48,7 +60,9 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
 /// The probability that a message from `from` reaches `to`: the product of
 /// 1 − loss over the hops of the shortest hop path in the sub-network (ties to
 /// the lower index), each hop one independent packet; 0 across sub-networks,
-/// 1 to oneself.
+/// 1 to oneself. The path is searched only here, when a message needs it,
+/// among who heard whom when the topology was computed (its positions);
+/// each hop's loss is at `positions` (where the robots are now).
 [[nodiscard]] double delivery_probability(const Topology& topology, const std::vector<model::Point2>& positions, int from, int to,
                                           const CommConfig& comm);
 

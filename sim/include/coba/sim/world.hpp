@@ -105,6 +105,7 @@ class World {
   Topology topology_;
   Topology previous_topology_;
   Topology next_topology_;  ///< scratch of update_topology()
+  TopologyGrid grid_;       ///< scratch of compute_topology()
   std::vector<int> discovered_now_;
   std::vector<int> moved_subnetwork_;
   WorldStats stats_;
