@@ -76,6 +76,26 @@ class ObjectReader {
     if (value < 0 || value > 100000) throw ShapeError{path(key), "expected an integer in [0, 100000]"};
     out = static_cast<int>(value);
   }
+  void boolean(const char* key, bool& out) const {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    if (!v->is_boolean()) throw ShapeError{path(key), std::string("expected true or false, found ") + kind_of(*v)};
+    out = v->get<bool>();
+  }
+  /// A pair of whole numbers [first, second], each checked by validate().
+  void pair(const char* key, std::array<int, 2>& out) const {
+    const json* v = find(key);
+    if (v == nullptr) return;
+    if (!v->is_array() || v->size() != 2) throw ShapeError{path(key), "expected a pair [columns, rows] of integers"};
+    for (std::size_t k = 0; k < 2; ++k) {
+      const json& e = (*v)[k];
+      const std::string p = path(key) + "/" + std::to_string(k);
+      if (!e.is_number_integer()) throw ShapeError{p, "expected an integer, found " + kind_of(e)};
+      const auto value = e.get<std::int64_t>();
+      if (value < 1 || value > kMaxSections) throw ShapeError{p, "expected an integer in [1, " + std::to_string(kMaxSections) + "]"};
+      out[k] = static_cast<int>(value);
+    }
+  }
   void string(const char* key, std::string& out) const {
     const json* v = find(key);
     if (v == nullptr) return;
@@ -131,9 +151,10 @@ void read_doc(const json& doc, SimConfig& c) {
     r.number("period", c.arrivals.period);
   }
   if (const json* m = root.find("communication")) {
-    const ObjectReader r(*m, "/communication", {"mu2", "sigma2_squared"});
+    const ObjectReader r(*m, "/communication", {"mu2", "sigma2_squared", "sections"});
     r.number("mu2", c.comm.mu2);
     r.number("sigma2_squared", c.comm.sigma2_squared);
+    r.pair("sections", c.comm.sections);
   }
   if (const json* q = root.find("acquaintance")) {
     const ObjectReader r(*q, "/acquaintance", {"mu1", "sigma1", "tau"});
@@ -157,8 +178,10 @@ void read_doc(const json& doc, SimConfig& c) {
     }
   }
   if (const json* k = root.find("coordination")) {
-    const ObjectReader r(*k, "/coordination", {"reauction_interval"});
+    const ObjectReader r(*k, "/coordination", {"reauction_interval", "busy_bidders", "busy_relays"});
     r.whole("reauction_interval", c.coordination.reauction_interval);
+    r.boolean("busy_bidders", c.coordination.busy_bidders);
+    r.boolean("busy_relays", c.coordination.busy_relays);
   }
   if (const json* run = root.find("run")) {
     const ObjectReader r(*run, "/run", {"steps", "seed", "approach"});
@@ -243,6 +266,11 @@ std::vector<model::Problem> validate(const SimConfig& c) {
   }
   positive(out, c.comm.mu2, "/communication/mu2");
   positive(out, c.comm.sigma2_squared, "/communication/sigma2_squared");
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (c.comm.sections[k] < 1 || c.comm.sections[k] > kMaxSections) {
+      out.push_back({"/communication/sections/" + std::to_string(k), "must lie in [1, " + std::to_string(kMaxSections) + "]"});
+    }
+  }
   positive(out, c.acquaintance.mu1, "/acquaintance/mu1");
   positive(out, c.acquaintance.sigma1, "/acquaintance/sigma1");
   if (!(c.acquaintance.tau > 0.0 && c.acquaintance.tau < 1.0)) out.push_back({"/acquaintance/tau", "must lie in (0, 1)"});
@@ -307,7 +335,7 @@ std::string write_config(const SimConfig& c) {
   }
   doc["robot_types"] = types;
   doc["arrivals"] = {{"lambda", c.arrivals.lambda}, {"period", c.arrivals.period}};
-  doc["communication"] = {{"mu2", c.comm.mu2}, {"sigma2_squared", c.comm.sigma2_squared}};
+  doc["communication"] = {{"mu2", c.comm.mu2}, {"sigma2_squared", c.comm.sigma2_squared}, {"sections", c.comm.sections}};
   doc["acquaintance"] = {{"mu1", c.acquaintance.mu1}, {"sigma1", c.acquaintance.sigma1}, {"tau", c.acquaintance.tau}};
   doc["site"] = {{"deadline", c.site.deadline},
                  {"scatter", c.site.scatter},
@@ -319,7 +347,9 @@ std::string write_config(const SimConfig& c) {
                    {"obstacles", range(c.site.obstacles)},
                    {"push", range(c.site.push)},
                    {"transport", range(c.site.transport)}}}};
-  doc["coordination"] = {{"reauction_interval", c.coordination.reauction_interval}};
+  doc["coordination"] = {{"reauction_interval", c.coordination.reauction_interval},
+                         {"busy_bidders", c.coordination.busy_bidders},
+                         {"busy_relays", c.coordination.busy_relays}};
   doc["run"] = {{"steps", c.steps}, {"seed", c.seed}, {"approach", to_string(c.approach)}};
   return doc.dump(2) + "\n";
 }

@@ -48,11 +48,19 @@ struct ArrivalConfig {
 };
 
 /// The communication reliability factor (μ₂, σ₂²) of Table 1: packet loss at
-/// distance d is Φ((d − μ₂)/σ₂) (docs/sim.md). Invariants: mu2 > 0, sigma2_squared > 0.
+/// distance d is Φ((d − μ₂)/σ₂) (docs/sim.md). Invariants: mu2 > 0,
+/// sigma2_squared > 0; 1 <= sections[k] <= kMaxSections.
+///
+/// Sections (docs/sim.md, reading C1, an ablation): the arena cut into a grid
+/// of sections[0] columns × sections[1] rows that no link crosses; a robot is
+/// in the section its position lies in. [1, 1] is one section, the radio
+/// clusters of the chosen reading.
 struct CommConfig {
   double mu2 = 120.0;
   double sigma2_squared = 10.0;
+  std::array<int, 2> sections = {1, 1};
 };
+inline constexpr int kMaxSections = 100;  ///< per side of the sections' grid
 
 /// The acquaintance relationship parameter (μ₁, σ₁) of Table 1 and the
 /// give-up threshold τ (eqs. 3-4). Invariants: mu1 > 0, sigma1 > 0, 0 < tau < 1.
@@ -99,9 +107,20 @@ struct SiteConfig {
   DurationRange transport{100.0, 200.0};
 };
 
-/// How the coordinator retries (docs/sim.md). Invariant: reauction_interval >= 1.
+/// How the coordinator bids and retries (docs/sim.md). Invariant:
+/// reauction_interval >= 1.
+///
+/// Busy robots (readings A4–A7, ablation switches): with busy_bidders a robot
+/// that holds work bids too (directly, as an indirect bid's executor, and the
+/// auctioneer's reserve), priced on inserting the leaf after its commitments:
+/// travel from where its last commitment ends, the earliest start when that
+/// commitment is planned to end. With busy_relays a robot that holds work may
+/// relay an indirect bid. Both false: only idle robots bid or relay, the
+/// model before issue 19.
 struct CoordinationConfig {
   std::int64_t reauction_interval = 50;  ///< steps between auctions of a site nobody could take
+  bool busy_bidders = false;
+  bool busy_relays = false;
 };
 
 /// Invariants: 0 < width, height <= kMaxArenaSide; 0 <= steps <= kMaxSteps;
