@@ -49,6 +49,19 @@ bool hears(model::Point2 a, model::Point2 b, const CommConfig& comm) {
   return dx * dx + dy * dy <= comm.mu2 * comm.mu2;
 }
 
+Sections Sections::of(const SimConfig& config) {
+  return {config.width, config.height, config.comm.sections[0], config.comm.sections[1]};
+}
+
+int Sections::section_of(model::Point2 p) const {
+  if (columns == 1 && rows == 1) return 0;
+  const auto index = [](double v, double side, int count) {
+    const double k = std::floor(v / side * count);
+    return static_cast<int>(std::clamp(k, 0.0, static_cast<double>(count - 1)));
+  };
+  return index(p.y, height, rows) * columns + index(p.x, width, columns);
+}
+
 std::vector<int> Topology::members_of(int r) const {
   std::vector<int> out;
   const int label = component[static_cast<std::size_t>(r)];
@@ -58,13 +71,20 @@ std::vector<int> Topology::members_of(int r) const {
   return out;
 }
 
-void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, Topology& out, TopologyGrid& grid) {
+void compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, const Sections& sections, Topology& out,
+                      TopologyGrid& grid) {
   const int n = static_cast<int>(positions.size());
   out.components = 0;
   out.positions.assign(positions.begin(), positions.end());  // keeps its capacity
+  out.section.resize(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) out.section[i] = sections.section_of(positions[i]);
   DisjointSets sets(n);
+  const auto heard = [&](int i, int j) {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+    return out.section[a] == out.section[b] && hears(positions[a], positions[b], comm);
+  };
   const auto unite_if_heard = [&](int i, int j) {
-    if (hears(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)], comm)) sets.unite(i, j);
+    if (heard(i, j)) sets.unite(i, j);
   };
   if (!(comm.mu2 > 0.0) || !std::isfinite(comm.mu2)) {
     for (int i = 0; i < n; ++i) {
@@ -83,7 +103,7 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const auto cx = static_cast<std::int64_t>(std::floor(positions[i].x / side));
       const auto cy = static_cast<std::int64_t>(std::floor(positions[i].y / side));
-      grid.key[i] = {cx, cy};
+      grid.key[i] = {out.section[i], cx, cy};
       grid.order[i] = static_cast<int>(i);
     }
     std::sort(grid.order.begin(), grid.order.end(), [&](int a, int b) {
@@ -107,11 +127,11 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
       for (const int r : in.subspan(1)) sets.unite(in[0], r);
     }
     for (std::size_t c = 0; c < grid.cells.size(); ++c) {
-      const auto [cx, cy] = grid.cells[c];
+      const TopologyCell here = grid.cells[c];
       for (std::int64_t dy = 0; dy <= 2; ++dy) {
         for (std::int64_t dx = -2; dx <= 2; ++dx) {
           if (dy == 0 && dx <= 0) continue;  // each pair of cells once
-          const std::pair<std::int64_t, std::int64_t> other{cx + dx, cy + dy};
+          const TopologyCell other{here.section, here.x + dx, here.y + dy};  // no link leaves a section
           const auto found = std::lower_bound(grid.cells.begin(), grid.cells.end(), other);
           if (found == grid.cells.end() || *found != other) continue;
           const std::span<const int> a = members(c), b = members(static_cast<std::size_t>(found - grid.cells.begin()));
@@ -134,11 +154,15 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
   }
 }
 
-Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm) {
+Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm, const Sections& sections) {
   Topology t;
   TopologyGrid grid;
-  compute_topology(positions, comm, t, grid);
+  compute_topology(positions, comm, sections, t, grid);
   return t;
+}
+
+Topology compute_topology(const std::vector<model::Point2>& positions, const CommConfig& comm) {
+  return compute_topology(positions, comm, Sections{});
 }
 
 std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const Topology& after) {
@@ -175,6 +199,7 @@ double delivery_probability(const Topology& topology, const std::vector<model::P
   for (std::size_t head = 0; head < queue.size() && previous[static_cast<std::size_t>(to)] < 0; ++head) {
     const auto u = static_cast<std::size_t>(queue[head]);
     for (std::size_t next = 0; next < n; ++next) {
+      // One component is one section: a link within it never crosses a border.
       if (previous[next] >= 0 || topology.component[next] != topology.component[u] ||
           !hears(topology.positions[u], topology.positions[next], comm)) {
         continue;

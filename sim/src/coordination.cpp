@@ -114,37 +114,73 @@ void Coordinator::meet(const World& world) {
                                          static_cast<double>(world.now()));
 }
 
+bool Coordinator::may_take_part(int r) const {
+  const CoordinationConfig& c = config_.coordination;
+  return queues_[static_cast<std::size_t>(r)].empty() || c.busy_bidders || c.busy_relays;
+}
+
+Coordinator::Commitments Coordinator::commitments_of(const World& world, int r) const {
+  const double now = static_cast<double>(world.now());
+  Commitments out{0.0, world.positions()[static_cast<std::size_t>(r)]};
+  double at = now;
+  const double speed = world.speed(r);
+  for (const int id : queues_[static_cast<std::size_t>(r)]) {
+    const Task& t = tasks_[static_cast<std::size_t>(id)];
+    if (t.relay == r) {  // an errand: carry the award to its executor
+      const model::Point2 to = world.positions()[static_cast<std::size_t>(t.executor)];
+      at += model::distance(out.end, to) / speed;
+      out.end = to;
+      continue;
+    }
+    const model::Point2 to = world.sites()[static_cast<std::size_t>(t.site)].location[static_cast<std::size_t>(t.leaf)];
+    at += model::distance(out.end, to) / speed;
+    out.end = to;
+    if (t.phase != TaskPhase::Working) at = std::max(at, t.planned_start);
+    at += t.work_left;
+  }
+  out.ready = at - now;
+  return out;
+}
+
 std::vector<int> Coordinator::participants(const World& world, int a) {
   const Topology& topo = world.topology();
   std::vector<int> included{a};
   for (const int m : topo.members_of(a)) {
-    if (m == a || !queues_[static_cast<std::size_t>(m)].empty()) continue;
+    if (m == a || !may_take_part(m)) continue;
     if (send(world, a, m) && send(world, m, a)) included.push_back(m);
   }
   stats_.bidders += static_cast<std::int64_t>(included.size()) - 1;
   if (approach_ == Approach::Coba) {
     for (int r = 0; r < static_cast<int>(queues_.size()); ++r) {
-      if (!topo.same_subnetwork(a, r) && queues_[static_cast<std::size_t>(r)].empty()) included.push_back(r);
+      if (topo.same_subnetwork(a, r)) continue;
+      if (queues_[static_cast<std::size_t>(r)].empty() || config_.coordination.busy_bidders) included.push_back(r);
     }
   }
   return included;
 }
 
-heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const std::vector<int>& included, model::TaskTree tree,
-                                              const std::string& name) const {
+Coordinator::AuctionInstance Coordinator::auction_instance(const World& world, int a, const std::vector<int>& included,
+                                                         model::TaskTree tree, const std::string& name) const {
+  AuctionInstance out;
   const Topology& topo = world.topology();
-  model::Instance inst;
+  const CoordinationConfig& policy = config_.coordination;
+  model::Instance& inst = out.instance;
   inst.name = name;
   for (int t = 0; t < kTypeCount; ++t) {
     const RobotTypeConfig& type = config_.types[static_cast<std::size_t>(t)];
     inst.types.push_back({kTypeIds[static_cast<std::size_t>(t)], type.speed, type.work_factor});
   }
+  // Each robot bids from where its commitments leave it (A6): its position
+  // if idle; an index by robot id, since bids name robots.
+  std::vector<Commitments> plan;
+  std::vector<bool> busy;
   for (const int r : included) {
     const std::string sub = subnetwork_id(topo.component[static_cast<std::size_t>(r)]);
     if (std::find(inst.subnetworks.begin(), inst.subnetworks.end(), sub) == inst.subnetworks.end()) inst.subnetworks.push_back(sub);
     const int type = world.robots()[static_cast<std::size_t>(r)].type;
-    inst.robots.push_back({robot_id(r), kTypeIds[static_cast<std::size_t>(type)], world.positions()[static_cast<std::size_t>(r)],
-                           world.speed(r), sub});
+    busy.push_back(!queues_[static_cast<std::size_t>(r)].empty());
+    plan.push_back(busy.back() ? commitments_of(world, r) : Commitments{0.0, world.positions()[static_cast<std::size_t>(r)]});
+    inst.robots.push_back({robot_id(r), kTypeIds[static_cast<std::size_t>(type)], plan.back().end, world.speed(r), sub});
   }
   const auto n = static_cast<Eigen::Index>(included.size());
   inst.acquaintance = Eigen::MatrixXd::Identity(n, n);
@@ -157,15 +193,52 @@ heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const s
   inst.auction.auctioneer = robot_id(a);
   model::CostModelOptions cost;
   cost.indirect_bids = approach_ == Approach::Coba;
-  inst.bids = model::model_bids(inst, cost);
-  // A busy auctioneer keeps no leaf for itself.
-  if (queues_[static_cast<std::size_t>(a)].empty()) inst.auction.reserves = model::model_reserves(inst);
+  const auto slot = [&](const std::string& id) {
+    const int r = std::stoi(id.substr(1));
+    return static_cast<std::size_t>(std::find(included.begin(), included.end(), r) - included.begin());
+  };
+  std::vector<model::Bid> bids;
+  for (model::Bid& bid : model::model_bids(inst, cost)) {
+    const std::size_t bidder = slot(bid.robot);
+    const bool executor_busy = bid.indirect() ? busy[slot(bid.executor)] : busy[bidder];
+    const bool allowed = bid.indirect() ? (!busy[bidder] || policy.busy_relays) && (!executor_busy || policy.busy_bidders)
+                                        : !busy[bidder] || policy.busy_bidders;
+    if (!allowed) continue;
+    // Conservative: the relay's commitments, then the executor's, come first.
+    bid.earliest_start += plan[bidder].ready + (bid.indirect() ? plan[slot(bid.executor)].ready : 0.0);
+    if (busy[bidder] || executor_busy) ++out.busy_bids;
+    bids.push_back(std::move(bid));
+  }
+  inst.bids = std::move(bids);
+  // The auctioneer keeps leaves at reserve when idle, or busy with
+  // busy_bidders (its reserve then prices the insertion, as a bid).
+  if (!busy[0] || policy.busy_bidders) {
+    inst.auction.reserves = model::model_reserves(inst);
+    for (model::Reserve& reserve : inst.auction.reserves) reserve.earliest_start += plan[0].ready;
+  }
+  return out;
+}
+
+heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const std::vector<int>& included, model::TaskTree tree,
+                                              const std::string& name) {
+  const AuctionInstance auction = auction_instance(world, a, included, std::move(tree), name);
+  stats_.busy_bids += auction.busy_bids;
+  const model::Instance& inst = auction.instance;
   if (const auto problems = model::validate(inst); !problems.empty()) throw std::logic_error("auction instance: " + problems[0].describe());
 
   const model::IndexedInstance ix = model::index_instance(inst);
   heuristic::AllocateOptions options;
   options.direct_only = approach_ != Approach::Coba;
   return heuristic::allocate(ix, method_of(approach_), options);
+}
+
+bool Coordinator::accepts(const World& world, int e, const Task& task) const {
+  if (queues_[static_cast<std::size_t>(e)].empty()) return true;
+  if (!config_.coordination.busy_bidders) return false;
+  const Commitments c = commitments_of(world, e);
+  const model::Point2 to = world.sites()[static_cast<std::size_t>(task.site)].location[static_cast<std::size_t>(task.leaf)];
+  const double start = static_cast<double>(world.now()) + c.ready + model::distance(c.end, to) / world.speed(e);
+  return start <= task.planned_start + 1e-9;
 }
 
 bool Coordinator::make_task(const World& world, int s, int a, const model::Award& award, Trace& trace, Made& out) {
@@ -274,7 +347,7 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
 bool Coordinator::team_could_take(const World& world) const {
   std::array<bool, kLeafCount> can{};
   for (std::size_t r = 0; r < queues_.size(); ++r) {
-    if (!queues_[r].empty()) continue;
+    if (!queues_[r].empty() && !config_.coordination.busy_bidders) continue;
     for (int l = 0; l < kLeafCount; ++l) can[static_cast<std::size_t>(l)] = can[static_cast<std::size_t>(l)] || type_can(world.robots()[r].type, static_cast<Leaf>(l));
   }
   const auto has = [&](Leaf l) { return can[static_cast<std::size_t>(l)]; };
@@ -472,7 +545,7 @@ void Coordinator::execute(World& world, Trace& trace) {
         q.pop_front();
         sync(world, r);
         auto& eq = queues_[static_cast<std::size_t>(t.executor)];
-        if (!eq.empty()) {  // it took other work meanwhile: rejects; the relay subcontracts
+        if (!accepts(world, t.executor, t)) {  // it took other work meanwhile: rejects; the relay subcontracts
           ++stats_.relays_rejected;
           trace.add({.step = now, .kind = EventKind::AwardRejected, .site = t.site, .robot = t.executor, .other = r,
                      .value = static_cast<double>(t.leaf)});

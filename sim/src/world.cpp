@@ -28,7 +28,7 @@ World::World(const SimConfig& config, std::uint64_t seed)
       robots_.push_back(Robot{t, random_point(rng, config), -1});
     }
   }
-  topology_ = compute_topology(positions_, config_.comm);
+  topology_ = compute_topology(positions_, config_.comm, Sections::of(config_));
   previous_topology_ = topology_;
 }
 
@@ -80,11 +80,16 @@ void World::explore() {
 
 void World::update_topology(Trace& trace) {
   // Three buffers in turn (previous, current, next): no allocation per step.
-  compute_topology(positions_, config_.comm, next_topology_, grid_);
+  compute_topology(positions_, config_.comm, Sections::of(config_), next_topology_, grid_);
   moved_subnetwork_ = robots_whose_subnetwork_changed(topology_, next_topology_);
+  if (!moved_subnetwork_.empty()) {
+    // Sizes once per step, not a count per changed robot (n² when many move).
+    component_size_.assign(next_topology_.component.size(), 0);
+    for (const int label : next_topology_.component) ++component_size_[static_cast<std::size_t>(label)];
+  }
   for (const int r : moved_subnetwork_) {
     const int label = next_topology_.component[static_cast<std::size_t>(r)];
-    const auto size = std::count(next_topology_.component.begin(), next_topology_.component.end(), label);
+    const int size = component_size_[static_cast<std::size_t>(label)];
     trace.add({.step = now_, .kind = EventKind::SubnetworkChanged, .robot = r, .other = label, .value = static_cast<double>(size)});
   }
   stats_.subnetwork_changes += static_cast<std::int64_t>(moved_subnetwork_.size());

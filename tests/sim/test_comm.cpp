@@ -41,12 +41,27 @@ TEST(Hearing, IsSymmetricAndEndsAtMu2) {
   EXPECT_EQ(hears({0, 0}, {80, 95}, comm), hears({80, 95}, {0, 0}, comm));
 }
 
-/// Sub-networks by definition: the transitive closure of hearing (Floyd-Warshall on booleans).
-std::vector<std::vector<bool>> closure(const std::vector<model::Point2>& pos, const CommConfig& comm) {
+/// The section of a point by definition: the column c with c·w/C <= x <
+/// (c+1)·w/C (the last one when x = w), the same for rows; row-major.
+int naive_section(model::Point2 p, const Sections& s) {
+  const auto index = [](double v, double side, int count) {
+    int k = 0;
+    while (k + 1 < count && v >= static_cast<double>(k + 1) * side / static_cast<double>(count)) ++k;
+    return k;
+  };
+  return index(p.y, s.height, s.rows) * s.columns + index(p.x, s.width, s.columns);
+}
+
+/// Sub-networks by definition: the transitive closure of hearing within a
+/// section (Floyd-Warshall on booleans).
+std::vector<std::vector<bool>> closure(const std::vector<model::Point2>& pos, const CommConfig& comm, const Sections& sections = {}) {
   const std::size_t n = pos.size();
   std::vector<std::vector<bool>> reach(n, std::vector<bool>(n, false));
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) reach[i][j] = i == j || hears(pos[i], pos[j], comm);
+    for (std::size_t j = 0; j < n; ++j) {
+      const bool same_section = naive_section(pos[i], sections) == naive_section(pos[j], sections);
+      reach[i][j] = i == j || (same_section && hears(pos[i], pos[j], comm));
+    }
   }
   for (std::size_t k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -82,6 +97,59 @@ RC_GTEST_PROP(Topology, ComponentsAreTheClosureOfHearing, ()) {
     }
   }
   RC_ASSERT(t.components == labels);
+}
+
+TEST(Sections, ARobotIsInTheSectionItsPositionLiesIn) {
+  const Sections s{400.0, 300.0, 4, 3};  // cells 100 × 100
+  EXPECT_EQ(s.section_of({0, 0}), 0);
+  EXPECT_EQ(s.section_of({99.9, 99.9}), 0);
+  EXPECT_EQ(s.section_of({100, 0}), 1);  // a border belongs to the section right of it
+  EXPECT_EQ(s.section_of({399.9, 0}), 3);
+  EXPECT_EQ(s.section_of({400, 300}), 11);  // the far corner is in the last section
+  EXPECT_EQ(s.section_of({0, 100}), 4);
+  EXPECT_EQ(s.section_of({250, 250}), 10);
+  EXPECT_EQ(s.section_of({-5, 500}), 8);  // outside: the nearest section
+  EXPECT_EQ(Sections{}.section_of({1e9, -1e9}), 0);  // one section holds everything
+  SimConfig c;
+  c.comm.sections = {3, 2};
+  const Sections from = Sections::of(c);
+  EXPECT_EQ(from.columns, 3);
+  EXPECT_EQ(from.rows, 2);
+  EXPECT_EQ(from.width, 400.0);
+}
+
+TEST(Sections, NoLinkCrossesASectionsBorder) {
+  const CommConfig comm;  // μ₂ = 120
+  const Sections halves{400.0, 400.0, 2, 1};
+  // 0 and 1 are 2 apart across the border x = 200; 1 and 2 are in one half.
+  const std::vector<model::Point2> pos = {{199, 10}, {201, 10}, {300, 10}};
+  const Topology t = compute_topology(pos, comm, halves);
+  EXPECT_EQ(t.components, 2);
+  EXPECT_FALSE(t.same_subnetwork(0, 1));
+  EXPECT_TRUE(t.same_subnetwork(1, 2));
+  EXPECT_EQ(t.section, (std::vector<int>{0, 1, 1}));
+  EXPECT_EQ(delivery_probability(t, pos, 0, 1, comm), 0.0);
+  EXPECT_GT(delivery_probability(t, pos, 1, 2, comm), 0.99);
+  // One section: the same robots are one sub-network.
+  EXPECT_EQ(compute_topology(pos, comm).components, 1);
+}
+
+RC_GTEST_PROP(Topology, ComponentsAreTheClosureOfHearingWithinSections, ()) {
+  const int n = *rc::gen::inRange(1, 40);
+  const auto mu2 = static_cast<double>(*rc::gen::inRange(20, 300));
+  const Sections sections{400.0, 400.0, *rc::gen::inRange(1, 5), *rc::gen::inRange(1, 5)};
+  const std::uint64_t seed = *rc::gen::arbitrary<std::uint64_t>();
+  std::mt19937_64 rng = make_stream(seed, Stream::Motion);
+  std::vector<model::Point2> pos;
+  for (int i = 0; i < n; ++i) pos.push_back({uniform(rng, 0, 400), uniform(rng, 0, 400)});
+  const CommConfig comm{mu2, 10.0};
+  const Topology t = compute_topology(pos, comm, sections);
+  const auto reach = closure(pos, comm, sections);
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    RC_ASSERT(t.section[ui] == naive_section(pos[ui], sections));
+    for (int j = 0; j < n; ++j) RC_ASSERT(t.same_subnetwork(i, j) == reach[ui][static_cast<std::size_t>(j)]);
+  }
 }
 
 TEST(Delivery, MultipliesTheHopsOfTheShortestPath) {

@@ -245,6 +245,153 @@ TEST(Subcontracting, RunsWithSubcontractsAndRetriesAreDeterministic) {
   EXPECT_GT(a.coordination.reports.retries, 0);
 }
 
+/// busy_config() with busy robots bidding and relaying (readings A4–A6).
+SimConfig busy_bidding_config(double mu2) {
+  SimConfig c = busy_config(mu2);
+  c.coordination.busy_bidders = true;
+  c.coordination.busy_relays = true;
+  return c;
+}
+
+TEST(BusyRobots, InvariantsHoldWithBusyBiddersAndRelaysAndWithSections) {
+  for (const Approach approach : {Approach::Coba, Approach::TraderBots, Approach::Cobos}) {
+    for (const double mu2 : {80.0, 120.0}) {
+      SimConfig c = busy_bidding_config(mu2);
+      const Checked busy = run_checked(c, approach, 5, 3000);
+      EXPECT_GT(busy.world.nct, 0) << to_string(approach) << " " << mu2;
+      EXPECT_GT(busy.stats.busy_bids, 0) << to_string(approach) << " " << mu2;
+      if (approach != Approach::Coba) {
+        EXPECT_EQ(busy.stats.indirect_awards, 0);
+      }
+      c.comm.sections = {2, 2};
+      const Checked sectioned = run_checked(c, approach, 5, 3000);
+      EXPECT_GT(sectioned.world.nct, 0) << to_string(approach) << " " << mu2 << " sections 2x2";
+    }
+  }
+}
+
+/// Steps `world` and `coordinator` until `found()` holds after a step's
+/// coordination; false if it never does within `steps`.
+template <typename Found>
+bool step_until(World& world, Coordinator& coordinator, int steps, Found found) {
+  Trace trace(false);
+  for (int t = 0; t < steps; ++t) {
+    world.begin_step(trace);
+    coordinator.step(world, trace);
+    if (found()) return true;
+    world.end_step(trace);
+  }
+  return false;
+}
+
+/// A robot whose queue `fits` and another robot of its sub-network: true
+/// and both set, or false.
+template <typename Fits>
+bool busy_with_mate(const World& world, const Coordinator& coordinator, Fits fits, int& busy, int& mate) {
+  for (int r = 0; r < static_cast<int>(world.robots().size()); ++r) {
+    if (!fits(coordinator.queue(r))) continue;
+    for (const int m : world.topology().members_of(r)) {
+      if (m == r) continue;
+      busy = r;
+      mate = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(BusyRobots, ABusyRobotBidsOnInsertingTheLeafAfterItsCommitments) {
+  const SimConfig c = busy_bidding_config(120.0);
+  int checked_bids = 0, later_than_idle = 0;
+  for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL}) {
+    World world(c, seed);
+    Coordinator coordinator(c, Approach::Coba, seed, c.robot_count());
+    const std::string rerun = fmt::format("seed {}", seed);
+    // A robot with exactly one commitment, a leaf it travels to, with a
+    // sub-network mate to auction to it.
+    int busy = -1, auctioneer = -1;
+    const auto one_leaf_to_reach = [&](const std::deque<int>& q) {
+      return q.size() == 1 && coordinator.task(q.front()).phase == TaskPhase::Travelling && coordinator.task(q.front()).relay < 0;
+    };
+    const bool found =
+        step_until(world, coordinator, 6000, [&] { return busy_with_mate(world, coordinator, one_leaf_to_reach, busy, auctioneer); });
+    ASSERT_TRUE(found) << rerun;
+    const Task& task = coordinator.task(coordinator.queue(busy).front());
+    const Site& own_site = world.sites()[static_cast<std::size_t>(task.site)];
+    const model::Point2 here = world.positions()[static_cast<std::size_t>(busy)];
+    const model::Point2 there = own_site.location[static_cast<std::size_t>(task.leaf)];
+    const double speed = world.speed(busy);
+    const double now = static_cast<double>(world.now());
+    // By hand: travel there, wait for the planned start, work.
+    const double ready = std::max(now + model::distance(here, there) / speed, task.planned_start) + task.work_left - now;
+    const Coordinator::Commitments plan = coordinator.commitments_of(world, busy);
+    EXPECT_NEAR(plan.ready, ready, 1e-9) << rerun;
+    EXPECT_TRUE(plan.end.x == there.x && plan.end.y == there.y) << rerun;
+
+    // An auction of the busy robot's own site's tree (any site would do).
+    const Coordinator::AuctionInstance auction =
+        coordinator.auction_instance(world, auctioneer, {auctioneer, busy}, site_task_tree(own_site, now), "probe");
+    const int type = world.robots()[static_cast<std::size_t>(busy)].type;
+    for (const model::Bid& bid : auction.instance.bids) {
+      if (bid.robot != "r" + std::to_string(busy) || bid.indirect()) continue;
+      Leaf leaf{};
+      bool is_leaf = false;
+      for (int l = 0; l < kLeafCount; ++l) {
+        if (bid.node == to_string(static_cast<Leaf>(l))) {
+          leaf = static_cast<Leaf>(l);
+          is_leaf = true;
+        }
+      }
+      ASSERT_TRUE(is_leaf) << bid.node;
+      const model::Point2 loc = own_site.location[static_cast<std::size_t>(leaf)];
+      const double travel = model::distance(there, loc) / speed;
+      const double work = own_site.duration[static_cast<std::size_t>(leaf)] * c.types[static_cast<std::size_t>(type)].work_factor;
+      EXPECT_NEAR(bid.earliest_start, ready + travel, 1e-6) << rerun << " " << bid.node;
+      EXPECT_NEAR(bid.cost, travel + work, 1e-6) << rerun << " " << bid.node;
+      // Priced as if idle, it could start as soon as it got there from here.
+      if (bid.earliest_start > model::distance(here, loc) / speed + 1e-6) ++later_than_idle;
+      ++checked_bids;
+    }
+    EXPECT_GE(auction.busy_bids, 1) << rerun;
+  }
+  EXPECT_GT(checked_bids, 0);
+  EXPECT_EQ(later_than_idle, checked_bids);
+}
+
+TEST(BusyRobots, WithoutTheSwitchesABusyRobotNeitherBidsNorRelays) {
+  const SimConfig c = busy_config(120.0);
+  World world(c, 2);
+  Coordinator coordinator(c, Approach::Coba, 2, c.robot_count());
+  int busy = -1, auctioneer = -1;
+  const auto holds_work = [](const std::deque<int>& q) { return !q.empty(); };
+  ASSERT_TRUE(step_until(world, coordinator, 6000, [&] { return busy_with_mate(world, coordinator, holds_work, busy, auctioneer); }));
+  EXPECT_FALSE(coordinator.may_take_part(busy));
+  const Site& site = world.sites()[static_cast<std::size_t>(coordinator.task(coordinator.queue(busy).front()).site)];
+  const Coordinator::AuctionInstance auction =
+      coordinator.auction_instance(world, auctioneer, {auctioneer, busy}, site_task_tree(site, static_cast<double>(world.now())), "probe");
+  for (const model::Bid& bid : auction.instance.bids) EXPECT_NE(bid.robot, "r" + std::to_string(busy)) << bid.node;
+  EXPECT_EQ(auction.busy_bids, 0);
+}
+
+TEST(BusyRobots, ABaselineNeverUsesAnAcquaintance) {
+  for (const Approach approach : {Approach::TraderBots, Approach::Cobos}) {
+    const SimConfig c = busy_bidding_config(80.0);
+    World world(c, 4);
+    Coordinator coordinator(c, approach, 4, c.robot_count());
+    ASSERT_TRUE(step_until(world, coordinator, 3000, [&] { return coordinator.stats().awards > 0; }));
+    // Every robot of the team in one auction: the whole acquaintance
+    // network is known, yet a baseline sees none of it.
+    std::vector<int> everyone;
+    for (int r = 0; r < c.robot_count(); ++r) everyone.push_back(r);
+    const Site& site = world.sites().front();
+    const Coordinator::AuctionInstance auction =
+        coordinator.auction_instance(world, 0, everyone, site_task_tree(site, static_cast<double>(world.now())), "probe");
+    const auto n = static_cast<Eigen::Index>(everyone.size());
+    EXPECT_TRUE(auction.instance.acquaintance.isApprox(Eigen::MatrixXd::Identity(n, n))) << to_string(approach);
+    for (const model::Bid& bid : auction.instance.bids) EXPECT_FALSE(bid.indirect()) << to_string(approach);
+  }
+}
+
 TEST(Coordination, ApproachNamesRoundTrip) {
   for (const Approach a : {Approach::Coba, Approach::TraderBots, Approach::Cobos}) {
     Approach parsed{};

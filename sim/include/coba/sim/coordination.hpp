@@ -125,8 +125,8 @@ struct CoordinationStats {
   std::int64_t absent_def3 = 0;
   std::int64_t no_capable_robot = 0;
   std::int64_t bidders = 0;                ///< Σ over auctions of robots whose bids reached the auctioneer
-  /// Bids by robots with a non-empty queue: always 0 today, since only idle
-  /// robots bid or relay (participants() skips the others; issue 19).
+  /// Bids whose bidder, relay or executor holds work (a non-empty queue):
+  /// 0 unless coordination.busy_bidders or busy_relays lets busy robots in.
   std::int64_t busy_bids = 0;
   std::int64_t awards = 0;
   std::int64_t indirect_awards = 0;
@@ -172,6 +172,34 @@ class Coordinator {
   [[nodiscard]] const std::deque<int>& queue(int r) const { return queues_[static_cast<std::size_t>(r)]; }
   [[nodiscard]] const Task& task(int t) const { return tasks_[static_cast<std::size_t>(t)]; }
 
+  /// Where robot r's commitments leave it, as planned now: `ready` steps
+  /// from now (0 for an idle robot) at `end`. The queue is walked in order:
+  /// a relay errand goes to its executor, a leaf to its location, waits for
+  /// its planned start and works what is left.
+  struct Commitments {
+    double ready = 0.0;
+    model::Point2 end;
+  };
+  [[nodiscard]] Commitments commitments_of(const World& world, int r) const;
+  /// Whether robot r may take part in an auction now: idle, or busy with
+  /// CoordinationConfig::busy_bidders or busy_relays on.
+  [[nodiscard]] bool may_take_part(int r) const;
+
+  /// The auction of `tree` by `auctioneer` among `included` (auctioneer
+  /// first) as a clearing instance: the cost model's bids (indirect ones
+  /// for CoBA only; a baseline's acquaintance matrix is the identity) and
+  /// the auctioneer's reserves. A busy robot bids on inserting the leaf
+  /// after its commitments (commitments_of): from where they end, starting
+  /// once they are done (an indirect bid once the relay's and then the
+  /// executor's are); its bids are dropped unless the switches let it bid
+  /// (direct, executor, reserve: busy_bidders) or relay (busy_relays).
+  struct AuctionInstance {
+    model::Instance instance;
+    std::int64_t busy_bids = 0;  ///< bids kept whose bidder, relay or executor is busy
+  };
+  [[nodiscard]] AuctionInstance auction_instance(const World& world, int auctioneer, const std::vector<int>& included,
+                                                 model::TaskTree tree, const std::string& name) const;
+
  private:
   struct SiteState {
     bool tracked = false;
@@ -186,13 +214,19 @@ class Coordinator {
   };
 
   void meet(const World& world);
-  /// The robots in an auction by `auctioneer`: itself first, then the idle
-  /// members of its sub-network whose call and bid arrived, then (CoBA) the
-  /// idle robots elsewhere, reachable only by indirect bids.
+  /// The robots in an auction by `auctioneer`: itself first, then the
+  /// members of its sub-network that may take part (may_take_part) whose
+  /// call and bid arrived, then (CoBA) the robots elsewhere that may execute
+  /// (idle, or busy with busy_bidders), reachable only by indirect bids.
   std::vector<int> participants(const World& world, int auctioneer);
-  /// Clears `tree` among `included` (participants()) with the approach's allocator.
+  /// Clears `tree` among `included` (participants()) with the approach's
+  /// allocator, on auction_instance(). Counts busy_bids.
   heuristic::HeuristicResult clear(const World& world, int auctioneer, const std::vector<int>& included, model::TaskTree tree,
-                                   const std::string& name) const;
+                                   const std::string& name);
+  /// Whether executor e can still start `task` as planned after its
+  /// commitments (an indirect award reaching it): with busy_bidders, when
+  /// its commitments end in time to travel there; else only when idle.
+  [[nodiscard]] bool accepts(const World& world, int executor, const Task& task) const;
   /// The task of one award of site s's auction by `auctioneer`; false (and
   /// counted, traced) when the award message is lost.
   bool make_task(const World& world, int site, int auctioneer, const model::Award& award, Trace& trace, Made& out);
@@ -201,7 +235,8 @@ class Coordinator {
   void auction(World& world, int site, Trace& trace);
   /// Def. 3's ⋃A_R ≠ ∅: some solution tree of a site has, for each of its
   /// leaves, a robot of the whole team that could bid on it today (an empty
-  /// queue, a type that can do it), wherever it is. No message is sent.
+  /// queue or busy_bidders, a type that can do it), wherever it is. No
+  /// message is sent.
   [[nodiscard]] bool team_could_take(const World& world) const;
   /// The relay's sub-auction of the rejected task `rejected`; false when nobody took it.
   bool subcontract(World& world, int rejected, Trace& trace);

@@ -106,6 +106,7 @@ class World {
   Topology previous_topology_;
   Topology next_topology_;  ///< scratch of update_topology()
   TopologyGrid grid_;       ///< scratch of compute_topology()
+  std::vector<int> component_size_;  ///< scratch of update_topology(): robots per label
   std::vector<int> discovered_now_;
   std::vector<int> moved_subnetwork_;
   WorldStats stats_;
