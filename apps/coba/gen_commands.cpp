@@ -76,6 +76,9 @@ void add_generate_options(CLI::App& cmd, model::GenerateOptions& g) {
   cmd.add_option("--absent", g.absent_share, "Share of leaves nobody bids on directly")->capture_default_str();
   cmd.add_option("--indirect", g.indirect_share, "Share of cost-model indirect bids kept")->capture_default_str();
   cmd.add_option("--inner-bids", g.inner_bid_share, "Share of cost-model inner-node bids kept")->capture_default_str();
+  cmd.add_option("--auctioneer-relays", g.auctioneer_relay_share,
+                 "Share of the auctioneer's cost-model indirect bids kept (on leaves it cannot do and keeps no reserve on)")
+      ->capture_default_str();
   cmd.add_option("--reserve", g.reserve_share, "Share of the auctioneer's reserves kept")->capture_default_str();
   cmd.add_option("--reserve-markup", g.reserve_markup, "Reserve cost = own cost x markup")->capture_default_str();
   cmd.add_option("--cost-noise", g.cost_noise, "Bid cost x U(1-noise, 1+noise)")->capture_default_str();

@@ -179,7 +179,9 @@ std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& op
     const std::string& node_id = instance.tree.nodes[static_cast<std::size_t>(node)].id;
     if (n.kind == NodeKind::Leaf) {
       for (int r = 0; r < robots; ++r) {
-        if (!in_auction(r)) continue;
+        const bool auctioneer_relay = options.auctioneer_relays && r == ix.auctioneer && !capable(ix, r, node) &&
+                                      ix.nodes[static_cast<std::size_t>(node)].reserve < 0;
+        if (!in_auction(r) && !auctioneer_relay) continue;
         if (capable(ix, r, node)) {
           const LeafCost lc = leaf_cost(instance, ix, r, node);
           bids.push_back({instance.robots[static_cast<std::size_t>(r)].id, node_id, lc.travel + lc.execute, lc.execute,

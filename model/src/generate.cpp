@@ -231,6 +231,15 @@ class Generator {
       r.cost = round2(r.cost * opt_.reserve_markup);
       inst_.auction.reserves.push_back(std::move(r));
     }
+    // Last, and only when asked for: every earlier draw stays the same.
+    if (opt_.auctioneer_relay_share > 0.0 && cm.indirect_bids) {
+      cm.auctioneer_relays = true;
+      for (Bid& b : model_bids(inst_, cm)) {
+        if (b.robot != inst_.auction.auctioneer || !rng_.chance(opt_.auctioneer_relay_share)) continue;
+        b.cost = round2(b.cost * (1.0 - opt_.cost_noise + 2.0 * opt_.cost_noise * rng_.uniform()));
+        inst_.bids.push_back(std::move(b));
+      }
+    }
   }
 
   const GenerateOptions& opt_;
@@ -261,7 +270,7 @@ std::string check_options(const GenerateOptions& o) {
   if (o.min_branching < 1 || o.max_branching < o.min_branching) return "need 1 <= min branching <= max branching";
   for (const double v : {o.or_share, o.constraint_density, o.tightness, o.point_constraint_share, o.window_share,
                          o.acquaintance_density, o.bid_density, o.absent_share, o.indirect_share, o.inner_bid_share,
-                         o.reserve_share, o.cost_noise}) {
+                         o.auctioneer_relay_share, o.reserve_share, o.cost_noise}) {
     if (!share(v)) return "shares, densities, tightness and noise must be in [0, 1]";
   }
   if (!(o.window_slack >= 0.0)) return "window slack must be >= 0";

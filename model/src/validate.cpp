@@ -388,6 +388,8 @@ class Validator {
     for (const Bid& b : inst_.bids) {
       if (!b.indirect()) direct.insert({b.robot, b.node});
     }
+    std::set<std::string> reserved;
+    for (const Reserve& r : inst_.auction.reserves) reserved.insert(r.node);
     const auto auctioneer = robot_.find(inst_.auction.auctioneer);
     for (std::size_t k = 0; k < inst_.bids.size(); ++k) {
       const Bid& b = inst_.bids[k];
@@ -397,7 +399,14 @@ class Validator {
         report(at(p, "robot"), fmt::format("unknown robot id \"{}\"", b.robot));
       } else {
         if (b.robot == inst_.auction.auctioneer) {
-          report(at(p, "robot"), fmt::format("the auctioneer \"{}\" does not bid: its own work is its reserve", b.robot));
+          // Its own work is its reserve; it may still relay (eq. 2, a_ii = 1).
+          if (!b.indirect()) {
+            report(at(p, "robot"), fmt::format("the auctioneer \"{}\" does not bid directly: its own work is its reserve "
+                                               "(it may bid indirectly, through an acquaintance)", b.robot));
+          } else if (reserved.count(b.node) != 0) {
+            report(p, fmt::format("the auctioneer \"{}\" keeps a reserve on \"{}\", so it may not also bid indirectly on it "
+                                  "(eq. 2 is made only when the direct cost is infinite)", b.robot, b.node));
+          }
         } else if (auctioneer != robot_.end()) {
           const Robot& r = inst_.robots[static_cast<std::size_t>(robot->second)];
           const Robot& a = inst_.robots[static_cast<std::size_t>(auctioneer->second)];

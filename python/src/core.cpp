@@ -38,6 +38,7 @@ constexpr DoubleField kDoubleFields[] = {
     {"absent_share", &model::GenerateOptions::absent_share},
     {"indirect_share", &model::GenerateOptions::indirect_share},
     {"inner_bid_share", &model::GenerateOptions::inner_bid_share},
+    {"auctioneer_relay_share", &model::GenerateOptions::auctioneer_relay_share},
     {"reserve_share", &model::GenerateOptions::reserve_share},
     {"reserve_markup", &model::GenerateOptions::reserve_markup},
     {"cost_noise", &model::GenerateOptions::cost_noise},

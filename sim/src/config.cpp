@@ -178,10 +178,11 @@ void read_doc(const json& doc, SimConfig& c) {
     }
   }
   if (const json* k = root.find("coordination")) {
-    const ObjectReader r(*k, "/coordination", {"reauction_interval", "busy_bidders", "busy_relays"});
+    const ObjectReader r(*k, "/coordination", {"reauction_interval", "busy_bidders", "busy_relays", "auctioneer_relays"});
     r.whole("reauction_interval", c.coordination.reauction_interval);
     r.boolean("busy_bidders", c.coordination.busy_bidders);
     r.boolean("busy_relays", c.coordination.busy_relays);
+    r.boolean("auctioneer_relays", c.coordination.auctioneer_relays);
   }
   if (const json* run = root.find("run")) {
     const ObjectReader r(*run, "/run", {"steps", "seed", "approach"});
@@ -349,7 +350,8 @@ std::string write_config(const SimConfig& c) {
                    {"transport", range(c.site.transport)}}}};
   doc["coordination"] = {{"reauction_interval", c.coordination.reauction_interval},
                          {"busy_bidders", c.coordination.busy_bidders},
-                         {"busy_relays", c.coordination.busy_relays}};
+                         {"busy_relays", c.coordination.busy_relays},
+                         {"auctioneer_relays", c.coordination.auctioneer_relays}};
   doc["run"] = {{"steps", c.steps}, {"seed", c.seed}, {"approach", to_string(c.approach)}};
   return doc.dump(2) + "\n";
 }

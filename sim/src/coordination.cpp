@@ -193,6 +193,7 @@ Coordinator::AuctionInstance Coordinator::auction_instance(const World& world, i
   inst.auction.auctioneer = robot_id(a);
   model::CostModelOptions cost;
   cost.indirect_bids = approach_ == Approach::Coba;
+  cost.auctioneer_relays = cost.indirect_bids && policy.auctioneer_relays;
   const auto slot = [&](const std::string& id) {
     const int r = std::stoi(id.substr(1));
     return static_cast<std::size_t>(std::find(included.begin(), included.end(), r) - included.begin());
@@ -247,7 +248,7 @@ bool Coordinator::make_task(const World& world, int s, int a, const model::Award
   if (!leaf_of(award.node, leaf)) throw std::logic_error("award on inner node " + award.node);  // no inner bids are made
   const int winner = award.winner == model::WinnerKind::Reserve ? a : std::stoi(award.robot.substr(1));
   const int executor = award.winner == model::WinnerKind::Indirect ? std::stoi(award.executor.substr(1)) : winner;
-  if (award.winner != model::WinnerKind::Reserve && !send(world, a, winner)) {
+  if (winner != a && !send(world, a, winner)) {  // the auctioneer tells itself at once
     ++stats_.awards_lost;
     trace.add({.step = world.now(), .kind = EventKind::AwardLost, .site = s, .robot = winner, .value = static_cast<double>(leaf)});
     return false;

@@ -44,6 +44,7 @@ constexpr std::pair<const char*, double G::*> kDoubleOptions[] = {
     {"absent_share", &G::absent_share},
     {"indirect_share", &G::indirect_share},
     {"inner_bid_share", &G::inner_bid_share},
+    {"auctioneer_relay_share", &G::auctioneer_relay_share},
     {"reserve_share", &G::reserve_share},
     {"reserve_markup", &G::reserve_markup},
     {"cost_noise", &G::cost_noise},

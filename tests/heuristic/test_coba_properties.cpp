@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -108,28 +109,59 @@ std::string disagreement(const model::Instance& inst, const model::IndexedInstan
 
 double share(int tenths) { return tenths / 10.0; }
 
+/// Generator options of the property tests, drawn by RapidCheck.
+model::GenerateOptions generated_options() {
+  model::GenerateOptions g;
+  g.seed = *rc::gen::inRange<std::uint64_t>(1, 1'000'000'000);
+  g.robots = *rc::gen::inRange(2, 10);
+  g.types = *rc::gen::inRange(1, 4);
+  g.subnetworks = *rc::gen::inRange(1, 3);
+  g.depth = *rc::gen::inRange(1, 5);
+  g.max_nodes = *rc::gen::inRange(3, 22);
+  g.absent_share = share(*rc::gen::inRange(0, 2));
+  g.or_share = share(*rc::gen::inRange(0, 6));
+  g.window_share = share(*rc::gen::inRange(0, 5));
+  g.tightness = share(*rc::gen::inRange(0, 11));
+  g.reserve_share = share(*rc::gen::inRange(0, 11));
+  g.inner_bid_share = share(*rc::gen::inRange(0, 6));
+  g.acquaintance_density = share(*rc::gen::inRange(0, 8));
+  return g;
+}
+
 TEST(CobaProperty, AllocationsPassTheCheckerAndNeverBeatTheOptimum) {
   check_cases(2500, [] {
-    model::GenerateOptions g;
-    g.seed = *rc::gen::inRange<std::uint64_t>(1, 1'000'000'000);
-    g.robots = *rc::gen::inRange(2, 10);
-    g.types = *rc::gen::inRange(1, 4);
-    g.subnetworks = *rc::gen::inRange(1, 3);
-    g.depth = *rc::gen::inRange(1, 5);
-    g.max_nodes = *rc::gen::inRange(3, 22);
-    g.absent_share = share(*rc::gen::inRange(0, 2));
-    g.or_share = share(*rc::gen::inRange(0, 6));
-    g.window_share = share(*rc::gen::inRange(0, 5));
-    g.tightness = share(*rc::gen::inRange(0, 11));
-    g.reserve_share = share(*rc::gen::inRange(0, 11));
-    g.inner_bid_share = share(*rc::gen::inRange(0, 6));
-    g.acquaintance_density = share(*rc::gen::inRange(0, 8));
+    const model::GenerateOptions g = generated_options();
     const model::Instance inst = model::generate_instance(g);
     const model::IndexedInstance ix = model::index_instance(inst);
     std::string tag;
     const std::string bad = disagreement(inst, ix, false, &tag);
     RC_TAG(tag);
     if (!bad.empty()) RC_FAIL(bad + keep_failure(inst, "coba", g.seed));
+  });
+}
+
+/// Readings A7 (docs/sim.md): the auctioneer also relays, through its own
+/// acquaintances, on the leaves it keeps no reserve on.
+TEST(CobaProperty, AllocationsPassTheCheckerWhenTheAuctioneerRelays) {
+  check_cases(500, [] {
+    model::GenerateOptions g = generated_options();
+    // Leaves the auctioneer cannot do, acquaintances elsewhere that can.
+    g.types = *rc::gen::inRange(2, 4);
+    g.subnetworks = std::min(g.robots, *rc::gen::inRange(2, 4));
+    g.acquaintance_density = share(*rc::gen::inRange(5, 11));
+    g.auctioneer_relay_share = 1.0;
+    const model::Instance inst = model::generate_instance(g);
+    RC_PRE(std::any_of(inst.bids.begin(), inst.bids.end(), [&](const model::Bid& b) { return b.robot == inst.auction.auctioneer; }));
+    const model::IndexedInstance ix = model::index_instance(inst);
+    std::string tag;
+    const std::string bad = disagreement(inst, ix, false, &tag);
+    RC_TAG(tag);
+    if (!bad.empty()) RC_FAIL(bad + keep_failure(inst, "coba-auctioneer-relays", g.seed));
+    const HeuristicResult h = clear_coba(ix);
+    const bool relayed = std::any_of(h.allocation.awards.begin(), h.allocation.awards.end(), [&](const model::Award& a) {
+      return a.winner == model::WinnerKind::Indirect && a.robot == inst.auction.auctioneer;
+    });
+    RC_TAG(relayed ? "an award relayed by the auctioneer" : "none relayed by the auctioneer");
   });
 }
 

@@ -368,6 +368,31 @@ TEST(ClearingChecker, ThousandsOfGeneratedInstancesPass) {
   EXPECT_GT(with_infeasible, 50U);
 }
 
+// Readings A7 (docs/sim.md): the auctioneer also relays, through its own
+// acquaintances, on leaves it cannot do. Its certificates check like any.
+TEST(ClearingChecker, CertificatesCheckWhenTheAuctioneerRelays) {
+  int relayed = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    model::GenerateOptions g = sweep_options(seed);
+    g.types = std::max(g.types, 2);
+    g.subnetworks = g.robots;  // everyone elsewhere: the auctioneer relays to them
+    g.acquaintance_density = 0.9;
+    g.auctioneer_relay_share = 1.0;
+    const model::Instance inst = model::generate_instance(g);
+    const Certified c = certify(inst);
+    ASSERT_NE(c.result.status, solver::ClearingStatus::Limit);
+    const ClearingCheckReport r = check(c.text, inst);
+    ASSERT_TRUE(r.readable && r.valid) << "seed " << seed << ": " << r.error << r.failure << "\n"
+                                       << keep(inst, c.text, "auctioneer-relays-" + std::to_string(seed));
+    if (c.result.status != solver::ClearingStatus::Optimal) continue;
+    EXPECT_NEAR(r.cost, c.result.cost, kTol);
+    for (const model::Award& a : c.result.allocation.awards) {
+      relayed += a.winner == model::WinnerKind::Indirect && a.robot == inst.auction.auctioneer ? 1 : 0;
+    }
+  }
+  EXPECT_GT(relayed, 10) << "the auctioneer must win through an acquaintance in some optima";
+}
+
 TEST(ClearingChecker, CommentsBlankLinesAndSpacingDoNotMatter) {
   const model::Instance inst = example("fig3");
   std::vector<std::string> lines = lines_of(certify(inst).text);

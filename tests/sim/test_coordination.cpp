@@ -373,6 +373,41 @@ TEST(BusyRobots, WithoutTheSwitchesABusyRobotNeitherBidsNorRelays) {
   EXPECT_EQ(auction.busy_bids, 0);
 }
 
+TEST(AuctioneerRelays, TheAuctioneerCanWinThroughAnAcquaintance) {
+  SimConfig c = busy_bidding_config(80.0);  // a fragmented network
+  c.coordination.auctioneer_relays = true;
+  std::int64_t by_auctioneer = 0;
+  for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL}) {
+    World world(c, seed);
+    Coordinator coordinator(c, Approach::Coba, seed, c.robot_count());
+    (void)step_until(world, coordinator, 4000, [&] {
+      for (const AwardRecord& a : coordinator.awards_now()) {
+        if (a.kind != model::WinnerKind::Indirect || a.robot != a.auctioneer) continue;
+        ++by_auctioneer;
+        EXPECT_FALSE(world.topology().same_subnetwork(a.auctioneer, a.executor)) << "seed " << seed;
+        EXPECT_GT(a.degree, 0.0) << "seed " << seed;
+      }
+      return false;
+    });
+    // Without the switch it never relays, on the same seeds.
+    SimConfig off = c;
+    off.coordination.auctioneer_relays = false;
+    World world_off(off, seed);
+    Coordinator coordinator_off(off, Approach::Coba, seed, off.robot_count());
+    (void)step_until(world_off, coordinator_off, 4000, [&] {
+      for (const AwardRecord& a : coordinator_off.awards_now()) {
+        EXPECT_FALSE(a.kind == model::WinnerKind::Indirect && a.robot == a.auctioneer) << "seed " << seed;
+      }
+      return false;
+    });
+  }
+  EXPECT_GT(by_auctioneer, 0);
+  // The invariants of every run hold with it (indirect awards reach their
+  // executors through the relay, here the auctioneer itself).
+  const Checked checked = run_checked(c, Approach::Coba, 2, 3000);
+  EXPECT_GT(checked.world.nct, 0);
+}
+
 TEST(BusyRobots, ABaselineNeverUsesAnAcquaintance) {
   for (const Approach approach : {Approach::TraderBots, Approach::Cobos}) {
     const SimConfig c = busy_bidding_config(80.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
 #include <fstream>
@@ -276,7 +277,8 @@ RC_GTEST_PROP(BranchAndBoundProperty, PartialScheduleNeverRefutesASchedulableCom
   }
 }
 
-RC_GTEST_PROP(BranchAndBoundProperty, AgreesWithBruteForceOnTinyInstances, ()) {
+/// The generator options of the brute-force comparisons: tiny instances.
+model::GenerateOptions tiny_instance_options() {
   model::GenerateOptions g;
   g.seed = *rc::gen::arbitrary<std::uint64_t>();
   g.robots = *rc::gen::inRange(2, 5);
@@ -288,16 +290,45 @@ RC_GTEST_PROP(BranchAndBoundProperty, AgreesWithBruteForceOnTinyInstances, ()) {
   g.tightness = *rc::gen::inRange(0, 11) / 10.0;
   g.window_slack = *rc::gen::inRange(0, 6) / 10.0;
   g.reserve_share = *rc::gen::inRange(0, 11) / 10.0;
-  const model::Instance inst = model::generate_instance(g);
+  return g;
+}
+
+/// Branch-and-bound's answer against brute force's: the same status, cost
+/// and reason; an optimum the checker accepts.
+void check_against_brute_force(const model::Instance& inst, const std::string& tag) {
   const testonly::BruteForceResult truth = testonly::brute_force(inst);
   RC_PRE(truth.status != testonly::BruteForceResult::Status::TooBig);
-  const ClearingResult r = solve_branch_and_bound(model::index_instance(inst), {});
+  const model::IndexedInstance ix = model::index_instance(inst);
+  const ClearingResult r = solve_branch_and_bound(ix, {});
   const bool agree_status = (truth.status == testonly::BruteForceResult::Status::Optimal) == (r.status == ClearingStatus::Optimal);
   if (!agree_status || (r.status == ClearingStatus::Optimal && std::abs(r.cost - truth.cost) > 1e-6)) {
     RC_FAIL(fmt::format("bb {} {} vs brute force {} — instance kept at {} (rerun: coba solve FILE)", to_string(r.status), r.cost,
-                        truth.cost, keep_instance(inst, "bb-vs-brute")));
+                        truth.cost, keep_instance(inst, tag)));
   }
   if (r.status == ClearingStatus::Unallocatable) RC_ASSERT(r.reason == truth.reason);
+  if (r.status == ClearingStatus::Optimal) {
+    const verify::Report report = verify::check_allocation(inst, r.allocation, {});
+    if (!report.valid()) RC_FAIL(fmt::format("the checker rejects bb's optimum — instance kept at {}", keep_instance(inst, tag)));
+  }
+}
+
+RC_GTEST_PROP(BranchAndBoundProperty, AgreesWithBruteForceOnTinyInstances, ()) {
+  check_against_brute_force(model::generate_instance(tiny_instance_options()), "bb-vs-brute");
+}
+
+/// Readings A7 (docs/sim.md): the auctioneer relays through its own
+/// acquaintances on the leaves it keeps no reserve on. As a relay it is used
+/// once, like any robot, besides any number of reserve leaves.
+RC_GTEST_PROP(BranchAndBoundProperty, AgreesWithBruteForceWhenTheAuctioneerRelays, ()) {
+  model::GenerateOptions g = tiny_instance_options();
+  g.types = *rc::gen::inRange(2, 4);  // leaves the auctioneer cannot do
+  g.subnetworks = *rc::gen::inRange(2, 4);  // someone elsewhere to relay to
+  g.subnetworks = std::min(g.subnetworks, g.robots);
+  g.acquaintance_density = 0.8;
+  g.auctioneer_relay_share = 1.0;
+  const model::Instance inst = model::generate_instance(g);
+  RC_PRE(std::any_of(inst.bids.begin(), inst.bids.end(), [&](const model::Bid& b) { return b.robot == inst.auction.auctioneer; }));
+  check_against_brute_force(inst, "bb-vs-brute-auctioneer-relays");
 }
 
 }  // namespace

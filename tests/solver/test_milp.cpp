@@ -237,6 +237,21 @@ TEST(MilpProperty, AgreesWithBruteForceOnSmallInstances) {
   check_cases(3000, [] { agree_on(small_options(), false); });
 }
 
+/// Readings A7 (docs/sim.md): the auctioneer relays on leaves it cannot do.
+TEST(MilpProperty, AgreesWithBruteForceWhenTheAuctioneerRelays) {
+  check_cases(400, [] {
+    model::GenerateOptions g = small_options();
+    g.robots = *rc::gen::inRange(2, 5);
+    g.types = *rc::gen::inRange(2, 4);
+    g.subnetworks = *rc::gen::inRange(2, g.robots + 1);
+    g.acquaintance_density = share(*rc::gen::inRange(6, 11));
+    g.auctioneer_relay_share = 1.0;
+    const model::Instance inst = model::generate_instance(g);
+    RC_PRE(std::any_of(inst.bids.begin(), inst.bids.end(), [&](const model::Bid& b) { return b.robot == inst.auction.auctioneer; }));
+    agree_on(g, false);
+  });
+}
+
 TEST(MilpProperty, AgreesWithBruteForceUnderTightTime) {
   check_cases(1200, [] {
     model::GenerateOptions g = small_options();

@@ -8,7 +8,9 @@
 // Only robots of a capable type in the auction's sub-network bid directly
 // (the others cannot hear the announcement); the auctioneer keeps its work as
 // reserve instead of bidding.
-// Indirect bid of r on L (eq. 2), made only when r cannot bid directly:
+// Indirect bid of r on L (eq. 2), made only when r cannot bid directly (by
+// the auctioneer too, for a leaf its type cannot do, with option
+// auctioneer_relays):
 //   min over acquaintances s (a_rs > 0, s capable) of (c_s(L) + c_r(s)) / a_rs²
 // with c_r(s) = relay_cost_factor · |pos_r − pos_s| / speed_r, duration that of
 // s, earliest start = c_r(s)'s travel time + s's travel time to L.

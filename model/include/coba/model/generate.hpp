@@ -56,6 +56,10 @@ struct GenerateOptions {
   double absent_share = 0.1;         ///< leaves with no direct bid at all (candidate absent)
   double indirect_share = 1.0;       ///< cost-model indirect bids kept
   double inner_bid_share = 0.2;      ///< cost-model inner-node bids kept (0: none made)
+  /// The auctioneer's cost-model indirect bids kept (CostModelOptions::
+  /// auctioneer_relays: on leaves its type cannot do and it keeps no reserve
+  /// on); 0: none made, and nothing else drawn differs.
+  double auctioneer_relay_share = 0.0;
   double reserve_share = 0.5;        ///< auctioneer reserves kept
   double reserve_markup = 1.5;       ///< reserve cost = own cost × markup
   double cost_noise = 0.2;           ///< each bid's cost × U(1 − noise, 1 + noise)

@@ -172,6 +172,10 @@ struct CostModelOptions {
   bool inner_bids = false;         ///< also bid on inner nodes (serial execution)
   bool indirect_bids = true;       ///< eq. 2 bids through acquaintances
   double relay_cost_factor = 1.0;  ///< c_r(s) = factor · distance(r, s) / speed_r
+  /// The auctioneer, too, bids indirectly (eq. 2 through its own
+  /// acquaintances, a_ii = 1) on each leaf its type cannot do and it keeps
+  /// no reserve on (docs/sim.md, reading A7). Needs indirect_bids.
+  bool auctioneer_relays = false;
 };
 
 /// One auction round. Invariants: acquaintance is robots.size() square, entries

@@ -117,10 +117,15 @@ struct SiteConfig {
 /// commitment is planned to end. With busy_relays a robot that holds work may
 /// relay an indirect bid. Both false: only idle robots bid or relay, the
 /// model before issue 19.
+///
+/// With auctioneer_relays (reading A7; CoBA only) the auctioneer, its own
+/// acquaintance (a_ii = 1), bids indirectly through its acquaintances on
+/// each leaf it cannot do; false: it never relays, the model before issue 19.
 struct CoordinationConfig {
   std::int64_t reauction_interval = 50;  ///< steps between auctions of a site nobody could take
   bool busy_bidders = false;
   bool busy_relays = false;
+  bool auctioneer_relays = false;
 };
 
 /// Invariants: 0 < width, height <= kMaxArenaSide; 0 <= steps <= kMaxSteps;
