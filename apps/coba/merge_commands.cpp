@@ -124,7 +124,7 @@ int merge_sweep(const MergeCommandOptions& opt, const std::vector<nlohmann::json
       if (shard.fingerprints[r] != plan[shard.range.first + r].fingerprint) {
         std::cerr << fmt::format("coba merge: {}: at /results/{}/fingerprint: expected {} (figure {}, point {}, {}, run {}), got {}\n",
                                  opt.shards[k], r, plan[shard.range.first + r].fingerprint,
-                                 (*figures)[plan[shard.range.first + r].figure].number, plan[shard.range.first + r].run.point,
+                                 (*figures)[plan[shard.range.first + r].figure].name, plan[shard.range.first + r].run.point,
                                  sim::to_string(plan[shard.range.first + r].run.approach), plan[shard.range.first + r].run.run,
                                  shard.fingerprints[r]);
         return kExitBadInput;

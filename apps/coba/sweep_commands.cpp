@@ -1,8 +1,9 @@
-// coba sweep: the experiments of the paper's §5.1, Figures 5-9
-// (docs/reproduction.md). Every (point, approach, run) is one result file,
-// written atomically once its run is done, so an interrupted sweep resumes
-// where it stopped: a file whose fingerprint matches is reused, any other
-// run is computed (in parallel). Then one CSV and one PNG per figure.
+// coba sweep: the experiments of the paper's §5.1, Figures 5-9, and the
+// ablation of issue 19 (docs/reproduction.md). Every (point, approach, run)
+// is one result file, written atomically once its run is done, so an
+// interrupted sweep resumes where it stopped: a file whose fingerprint
+// matches is reused, any other run is computed (in parallel). Then one CSV
+// and one PNG per figure (and the ablation's Markdown table).
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -35,7 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepCommandOptions {
-  std::vector<int> figures;
+  std::vector<std::string> figures;
   int runs = 20;
   std::optional<std::int64_t> steps;
   std::optional<std::uint64_t> seed;
@@ -57,7 +58,7 @@ struct SweepStats {
 };
 
 fs::path run_file(const fs::path& dir, const sim::Figure& f, const sim::SweepRun& r) {
-  return dir / fmt::format("fig{}", f.number) / "runs" / fmt::format("p{}-{}-r{}.json", r.point, sim::to_string(r.approach), r.run);
+  return dir / sim::figure_stem(f) / "runs" / fmt::format("p{}-{}-r{}.json", r.point, sim::to_string(r.approach), r.run);
 }
 
 nlohmann::json to_json(const sim::SweepRunResult& r, const std::string& fingerprint) {
@@ -147,7 +148,7 @@ int run_sweep(const SweepCommandOptions& opt) {
   const fs::path out(opt.out);
   std::error_code ec;
   for (const sim::Figure& f : figures) {
-    fs::create_directories(out / fmt::format("fig{}", f.number) / "runs", ec);
+    fs::create_directories(out / sim::figure_stem(f) / "runs", ec);
     if (ec) {
       std::cerr << "coba sweep: " << out.string() << ": cannot create the output folder: " << ec.message() << '\n';
       return kExitBadInput;
@@ -220,8 +221,11 @@ int run_sweep(const SweepCommandOptions& opt) {
 
 void add_sweep_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<SweepCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("sweep", "Run the experiments of the paper's Figures 5-9 (docs/reproduction.md): CSV and PNG per figure, resumable");
-  cmd->add_option("--figure", opt->figures, "Figure(s): 5 (n_r), 6 (lambda), 7 (mu2), 8 (composition), 9 (mu1); comma-separated or repeated")
+  CLI::App* cmd = app.add_subcommand("sweep", "Run the experiments of the paper's Figures 5-9 and the ablation of issue 19 (docs/reproduction.md): CSV and PNG per "
+                                     "figure, resumable");
+  cmd->add_option("--figure,--figures", opt->figures,
+                  "Figure(s): 5 (n_r), 6 (lambda), 7 (mu2), 8 (composition), 9 (mu1), ablation (issue 19's switches one at a time); "
+                  "comma-separated or repeated")
       ->required()
       ->delimiter(',');
   cmd->add_option("--runs", opt->runs, fmt::format("Runs per point and approach, at most {} (seeds seed, seed+1, ...)", sim::kMaxSweepRuns))

@@ -81,7 +81,17 @@ SweepShard read(const json& doc, const std::string& source) {
   only(spec, "/spec", 5);
   const json& figures = member(spec, "/spec", "figures");
   if (!figures.is_array() || figures.empty()) throw Bad{"/spec/figures", "expected a non-empty array of figure numbers"};
-  for (std::size_t k = 0; k < figures.size(); ++k) s.spec.figures.push_back(static_cast<int>(integer(figures[k], fmt::format("/spec/figures/{}", k), 5, 9)));
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    const std::string ptr = fmt::format("/spec/figures/{}", k);
+    // The paper's figures are numbers (as shards have always named them), the ablation a string.
+    if (figures[k].is_string() && figures[k] == sim::kAblationFigure) {
+      s.spec.figures.emplace_back(sim::kAblationFigure);
+    } else if (figures[k].is_string()) {
+      throw Bad{ptr, fmt::format("expected a figure number or \"{}\", got {}", sim::kAblationFigure, figures[k].dump())};
+    } else {
+      s.spec.figures.push_back(std::to_string(integer(figures[k], ptr, 5, 9)));
+    }
+  }
   s.spec.runs = static_cast<int>(integer(member(spec, "/spec", "runs"), "/spec/runs", 1, sim::kMaxSweepRuns));
   s.spec.steps = integer(member(spec, "/spec", "steps"), "/spec/steps", 1, sim::kMaxSteps);
   const json& seed = member(spec, "/spec", "seed");
@@ -119,10 +129,10 @@ SweepShard read(const json& doc, const std::string& source) {
 
 std::optional<std::vector<sim::Figure>> make_figures(const SweepSpec& spec, const std::string& config_name, const char* command) {
   std::vector<sim::Figure> figures;
-  for (const int n : spec.figures) {
+  for (const std::string& n : spec.figures) {
     std::optional<sim::Figure> f = sim::make_figure(n, spec.base);
     if (!f) {
-      std::cerr << command << ": --figure: expected 5, 6, 7, 8 or 9, not " << n << '\n';
+      std::cerr << command << ": --figure: expected 5, 6, 7, 8, 9 or " << sim::kAblationFigure << ", not " << n << '\n';
       return std::nullopt;
     }
     for (const sim::SweepPoint& p : f->points) {
@@ -144,7 +154,15 @@ json run_result_to_json(const sim::SweepRunResult& r) {
 }
 
 json sweep_spec_to_json(const SweepSpec& spec) {
-  return {{"figures", spec.figures},
+  json figures = json::array();
+  for (const std::string& n : spec.figures) {
+    if (n == sim::kAblationFigure) {
+      figures.push_back(n);
+    } else {
+      figures.push_back(std::stoi(n));  // make_figures() took it: one of the paper's numbers
+    }
+  }
+  return {{"figures", figures},
           {"runs", spec.runs},
           {"steps", spec.steps},
           {"seed", spec.seed},
@@ -185,17 +203,21 @@ int write_sweep_figures(const fs::path& out, const std::vector<sim::Figure>& fig
   std::error_code ec;
   for (std::size_t i = 0; i < figures.size(); ++i) {
     const sim::Figure& f = figures[i];
-    const fs::path csv = out / fmt::format("fig{}.csv", f.number);
-    const fs::path png = out / fmt::format("fig{}.png", f.number);
-    const fs::path script = out / fmt::format("fig{}.gp", f.number);
-    const fs::path partial = out / fmt::format("fig{}.png.part", f.number);
+    const std::string stem = sim::figure_stem(f);
+    const fs::path csv = out / (stem + ".csv");
+    const fs::path png = out / (stem + ".png");
+    const fs::path script = out / (stem + ".gp");
+    const fs::path partial = out / (stem + ".png.part");
+    const fs::path table = out / (stem + ".md");
     const sim::FigureFiles files = sim::figure_files(f, i, plan, results, csv.string(), partial.string());
     std::string error;
-    if (!write_file_atomically(csv.string(), files.csv, error) || !write_file_atomically(script.string(), files.script, error)) {
+    if (!write_file_atomically(csv.string(), files.csv, error) || !write_file_atomically(script.string(), files.script, error) ||
+        (!files.markdown.empty() && !write_file_atomically(table.string(), files.markdown, error))) {
       std::cerr << command << ": " << error << '\n';
       return kExitBadInput;
     }
     std::cout << "csv: " << csv.string() << '\n';
+    if (!files.markdown.empty()) std::cout << "table: " << table.string() << '\n';
     if (!plot) continue;
     // gnuplot draws into a partial file, renamed over the PNG once complete.
     const bool drawn = run_gnuplot(script);

@@ -18,10 +18,11 @@
 namespace coba::apps {
 
 /// Everything that decides a sweep's results, identical across its shards.
-/// Invariants: figures among sim::kFigureNumbers; runs in [1,
+/// Invariants: figures name figures of sim::make_figure ("5", ..., "9",
+/// "ablation"); runs in [1,
 /// sim::kMaxSweepRuns]; base validates, base.steps == steps.
 struct SweepSpec {
-  std::vector<int> figures;
+  std::vector<std::string> figures;
   int runs = 1;
   std::int64_t steps = 0;
   std::uint64_t seed = 0;
@@ -60,7 +61,8 @@ struct SweepShardRead {
 [[nodiscard]] SweepShardRead parse_sweep_shard(const nlohmann::json& doc, const std::string& source);
 
 /// Writes figN.csv, figN.gp and (unless no_plot, and if gnuplot is found)
-/// figN.png of every figure into `out`, printing "csv: ..." and "png: ..."
+/// figN.png of every figure into `out` (the ablation's ablation.csv, .gp,
+/// .png and its table ablation.md), printing "csv: ..." and "png: ..."
 /// lines as `coba sweep` does. Returns the exit code (0; 1 when gnuplot
 /// failed; 2 when a file could not be written).
 int write_sweep_figures(const std::filesystem::path& out, const std::vector<sim::Figure>& figures,

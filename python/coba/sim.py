@@ -14,7 +14,9 @@ dict, so all of it pickles for a distributed runner:
   config file read as ``coba sim --config`` reads it.
 - ``figures()``, ``figure(number, config=None)`` — a figure of §5.1: its
   ``parameter``, ``points`` (label, x, social entropy, config) and
-  ``approaches``.
+  ``approaches``; every figure argument also takes ``"ablation"``, the
+  ablation of issue 19 (its files ``ablation.csv``, ``ablation.gp`` and the
+  table ``ablation.md``, the ``markdown`` of its ``sweep_figures`` entry).
 - ``sweep_runs(figure, runs, config=None)`` — every run of a figure, in
   ``coba sweep``'s order; ``sweep_run(figure, point, run, approach,
   steps=None, seed=None, config=None)`` — one of them: the members of its
@@ -50,11 +52,15 @@ def run_planned(task, steps=None, seed=None, config=None):
 
 def write_figures(files, out):
     """Writes each figure's figN.csv and figN.gp into the folder `out`
-    (created if missing), atomically, as ``coba sweep --out`` does."""
+    (created if missing), atomically, as ``coba sweep --out`` does (the
+    ablation's ablation.csv, ablation.gp and its table ablation.md)."""
     os.makedirs(out, exist_ok=True)
     for number, f in files.items():
-        write_text_atomically(os.path.join(out, f"fig{number}.csv"), f["csv"])
-        write_text_atomically(os.path.join(out, f"fig{number}.gp"), f["gnuplot"])
+        stem = f"fig{number}" if isinstance(number, int) else number
+        write_text_atomically(os.path.join(out, f"{stem}.csv"), f["csv"])
+        write_text_atomically(os.path.join(out, f"{stem}.gp"), f["gnuplot"])
+        if "markdown" in f:
+            write_text_atomically(os.path.join(out, f"{stem}.md"), f["markdown"])
 
 
 def sweep(figures=(5,), runs=20, *, steps=None, seed=None, config=None, out=None):

@@ -106,17 +106,45 @@ SweepBase sweep_base(const py::object& config, std::optional<long long> steps, s
   return base;
 }
 
-/// make_figure, every point validated as `coba sweep` does.
-sim::Figure figure_of(long long number, const SweepBase& base) {
-  std::optional<sim::Figure> f;
-  if (number >= 0 && number <= 100) {
-    py::gil_scoped_release release;
-    f = sim::make_figure(static_cast<int>(number), base.config);
+/// A figure as Python names it: a number of the paper (5, ..., 9) or the
+/// name "ablation"; "" for anything else.
+std::string figure_name(const py::object& which) {
+  if (py::isinstance<py::bool_>(which)) return "";
+  if (py::isinstance<py::int_>(which)) {
+    try {
+      return std::to_string(which.cast<long long>());
+    } catch (const py::cast_error&) {
+      return "";  // beyond a long long: no figure
+    }
   }
-  if (!f) throw py::value_error("figure: expected 5, 6, 7, 8 or 9, not " + std::to_string(number));
+  if (py::isinstance<py::str>(which)) {
+    const std::string name = which.cast<std::string>();
+    return name == sim::kAblationFigure ? name : "";
+  }
+  return "";
+}
+
+/// How Python names a figure (figure_name's inverse): the paper's by number, the ablation by name.
+py::object figure_key(const sim::Figure& f) {
+  if (f.number != 0) return py::int_(f.number);
+  return py::str(f.name);
+}
+
+/// make_figure, every point validated as `coba sweep` does.
+sim::Figure figure_of(const py::object& which, const SweepBase& base) {
+  const std::string name = figure_name(which);
+  std::optional<sim::Figure> f;
+  {
+    py::gil_scoped_release release;
+    f = sim::make_figure(name, base.config);
+  }
+  if (!f) {
+    throw py::value_error("figure: expected 5, 6, 7, 8, 9 or '" + std::string(sim::kAblationFigure) + "', not " +
+                          std::string(py::repr(which)));
+  }
   for (const sim::SweepPoint& p : f->points) {
     if (const auto problems = sim::validate(p.config); !problems.empty()) {
-      raise_invalid_config(base.source, problems, "figure " + std::to_string(number) + ", point " + p.label + ": ");
+      raise_invalid_config(base.source, problems, "figure " + name + ", point " + p.label + ": ");
     }
   }
   return std::move(*f);
@@ -128,7 +156,7 @@ py::list approach_names(const sim::Figure& f) {
   return out;
 }
 
-py::dict figure(long long number, const py::object& config) {
+py::dict figure(const py::object& number, const py::object& config) {
   const SweepBase base = sweep_base(config, std::nullopt, std::nullopt);
   const sim::Figure f = figure_of(number, base);
   py::list points;
@@ -142,6 +170,7 @@ py::dict figure(long long number, const py::object& config) {
   }
   py::dict out;
   out["number"] = f.number;
+  out["name"] = f.name;
   out["parameter"] = f.parameter;
   out["title"] = f.title;
   out["points"] = points;
@@ -156,7 +185,7 @@ int checked_runs(long long runs) {
   return static_cast<int>(runs);
 }
 
-py::list sweep_runs(long long number, long long runs, const py::object& config) {
+py::list sweep_runs(const py::object& number, long long runs, const py::object& config) {
   const int count = checked_runs(runs);
   const sim::Figure f = figure_of(number, sweep_base(config, std::nullopt, std::nullopt));
   py::list out;
@@ -170,12 +199,12 @@ py::list sweep_runs(long long number, long long runs, const py::object& config) 
   return out;
 }
 
-py::dict sweep_run(long long number, long long point, long long run_index, const std::string& approach_name,
+py::dict sweep_run(const py::object& number, long long point, long long run_index, const std::string& approach_name,
                    std::optional<long long> steps, std::optional<std::uint64_t> seed, const py::object& config) {
   const SweepBase base = sweep_base(config, steps, seed);
   const sim::Figure f = figure_of(number, base);
   if (point < 0 || point >= static_cast<long long>(f.points.size())) {
-    throw py::index_error("point " + std::to_string(point) + " is out of range: figure " + std::to_string(number) + " has points 0.." +
+    throw py::index_error("point " + std::to_string(point) + " is out of range: figure " + f.name + " has points 0.." +
                           std::to_string(f.points.size() - 1));
   }
   if (run_index < 0 || run_index >= sim::kMaxSweepRuns) {
@@ -185,7 +214,7 @@ py::dict sweep_run(long long number, long long point, long long run_index, const
   bool compared = false;
   for (const sim::Approach a : f.approaches) compared |= a == approach;
   if (!compared) {
-    throw py::value_error("figure " + std::to_string(number) + " does not run " + approach_name + " (its approaches: " +
+    throw py::value_error("figure " + f.name + " does not run " + approach_name + " (its approaches: " +
                           std::string(py::str(py::str(", ").attr("join")(approach_names(f)))) + ")");
   }
   const sim::SweepRun r{static_cast<std::size_t>(point), static_cast<int>(run_index), approach};
@@ -211,21 +240,22 @@ py::dict sweep_run(long long number, long long point, long long run_index, const
 }
 
 /// The figures of a sweep, validated as `coba sweep` validates them.
-std::vector<sim::Figure> figures_of(const std::vector<long long>& numbers, const SweepBase& base) {
+std::vector<sim::Figure> figures_of(const std::vector<py::object>& numbers, const SweepBase& base) {
   if (numbers.empty()) throw py::value_error("figures: give at least one figure");
   std::vector<sim::Figure> out;
-  for (const long long n : numbers) {
-    for (const sim::Figure& f : out) {
-      if (f.number == n) throw py::value_error("figures: figure " + std::to_string(n) + " is given twice");
+  for (const py::object& n : numbers) {
+    sim::Figure f = figure_of(n, base);
+    for (const sim::Figure& other : out) {
+      if (other.name == f.name) throw py::value_error("figures: figure " + f.name + " is given twice");
     }
-    out.push_back(figure_of(n, base));
+    out.push_back(std::move(f));
   }
   return out;
 }
 
 /// Every run of a sweep of several figures, in the order `coba sweep` keeps
 /// (and shards) them: figure, point, approach, run.
-py::list sweep_plan(const std::vector<long long>& numbers, long long runs, std::optional<long long> steps,
+py::list sweep_plan(const std::vector<py::object>& numbers, long long runs, std::optional<long long> steps,
                     std::optional<std::uint64_t> seed, const py::object& config) {
   const SweepBase base = sweep_base(config, steps, seed);
   const std::vector<sim::Figure> figs = figures_of(numbers, base);
@@ -233,7 +263,7 @@ py::list sweep_plan(const std::vector<long long>& numbers, long long runs, std::
   py::list out;
   for (const sim::PlannedRun& p : plan) {
     py::dict d;
-    d["figure"] = figs[p.figure].number;
+    d["figure"] = figure_key(figs[p.figure]);
     d["point"] = p.run.point;
     d["run"] = p.run.run;
     d["approach"] = sim::to_string(p.run.approach);
@@ -253,7 +283,7 @@ std::int64_t result_integer(const py::dict& d, const char* name, std::size_t k) 
 /// The files of each figure (CSV, gnuplot script) from the results of every
 /// run of sweep_plan(), in its order: what `coba sweep --out FOLDER` writes
 /// as FOLDER/figN.csv and FOLDER/figN.gp.
-py::dict sweep_figures(const std::vector<long long>& numbers, long long runs, const std::vector<py::dict>& results,
+py::dict sweep_figures(const std::vector<py::object>& numbers, long long runs, const std::vector<py::dict>& results,
                        std::optional<long long> steps, std::optional<std::uint64_t> seed, const py::object& config,
                        const std::string& folder) {
   const SweepBase base = sweep_base(config, steps, seed);
@@ -283,12 +313,13 @@ py::dict sweep_figures(const std::vector<long long>& numbers, long long runs, co
   }
   py::dict out;
   for (std::size_t i = 0; i < figs.size(); ++i) {
-    const std::string stem = (folder.empty() ? std::string() : folder + "/") + "fig" + std::to_string(figs[i].number);
+    const std::string stem = (folder.empty() ? std::string() : folder + "/") + sim::figure_stem(figs[i]);
     const sim::FigureFiles files = sim::figure_files(figs[i], i, plan, values, stem + ".csv", stem + ".png");
     py::dict f;
     f["csv"] = files.csv;
     f["gnuplot"] = files.script;
-    out[py::int_(figs[i].number)] = f;
+    if (!files.markdown.empty()) f["markdown"] = files.markdown;  // the ablation's table
+    out[figure_key(figs[i])] = f;
   }
   return out;
 }
@@ -315,7 +346,7 @@ void register_sim(py::module_& m) {
   m.def("table1", [] { return config_dict(sim::SimConfig{}); }, "Table 1's config (the defaults) as a dict, every member.");
   m.def("load_config", &load_config, py::arg("path"), "A config file over Table 1's defaults, as a dict (every member).");
   m.def("figures", [] { return std::vector<int>(sim::kFigureNumbers.begin(), sim::kFigureNumbers.end()); },
-        "The figures a sweep knows.");
+        "The paper's figures a sweep knows (and the ablation, named \"ablation\", which every figure argument also takes).");
   m.def("figure", &figure, py::arg("number"), py::arg("config") = py::none(),
         "A figure of the paper's §5.1 over a base config: its parameter, points (each with its config) and approaches.");
   m.def("sweep_plan", &sweep_plan, py::arg("figures"), py::arg("runs"), py::kw_only(), py::arg("steps") = py::none(),

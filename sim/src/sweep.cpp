@@ -22,11 +22,63 @@ SweepPoint point(std::string label, double x, SimConfig config) {
 
 const std::vector<Approach> kAll = {Approach::Coba, Approach::TraderBots, Approach::Cobos};
 
+// Issue 19's switches at the model before issue 19.
+void urgency_off(SimConfig& c) { c.site.urgent_fraction = 0.0; }
+void idle_bidders(SimConfig& c) { c.coordination.busy_bidders = false; }
+void idle_relays(SimConfig& c) { c.coordination.busy_relays = false; }
+void one_section(SimConfig& c) { c.comm.sections = {1, 1}; }
+
+/// The ablation's points: each the base with the switches it names set (one
+/// table; a new variant is one more line).
+constexpr AblationVariant kAblation[] = {
+    {"as read", "none (the base config)", [](SimConfig&) {}},
+    {"urgency off", "site.urgent_fraction 0", urgency_off},
+    {"idle bidders only", "coordination.busy_bidders false", idle_bidders},
+    {"idle relays only", "coordination.busy_relays false", idle_relays},
+    {"sections 2x2", "communication.sections [2, 2]", [](SimConfig& c) { c.comm.sections = {2, 2}; }},
+    {"sections 3x3", "communication.sections [3, 3]", [](SimConfig& c) { c.comm.sections = {3, 3}; }},
+    {"model before issue 19",
+     "site.urgent_fraction 0, coordination.busy_bidders false, coordination.busy_relays false, communication.sections [1, 1]",
+     [](SimConfig& c) {
+       urgency_off(c);
+       idle_bidders(c);
+       idle_relays(c);
+       one_section(c);
+     }},
+};
+
+Figure ablation_figure(const SimConfig& base) {
+  Figure f;
+  f.name = std::string(kAblationFigure);
+  f.parameter = "variant";
+  f.title = "Ablation (issue 19): one modelling switch at a time";
+  f.approaches = kAll;
+  for (const AblationVariant& v : kAblation) {
+    SimConfig c = base;
+    v.apply(c);
+    f.points.push_back(point(std::string(v.label), static_cast<double>(f.points.size()), c));
+  }
+  return f;
+}
+
 }  // namespace
+
+std::span<const AblationVariant> ablation_variants() { return kAblation; }
+
+std::string figure_stem(const Figure& figure) { return figure.number != 0 ? "fig" + figure.name : figure.name; }
+
+std::optional<Figure> make_figure(std::string_view name, const SimConfig& base) {
+  if (name == kAblationFigure) return ablation_figure(base);
+  for (const int n : kFigureNumbers) {
+    if (name == std::to_string(n)) return make_figure(n, base);
+  }
+  return std::nullopt;
+}
 
 std::optional<Figure> make_figure(int number, const SimConfig& base) {
   Figure f;
   f.number = number;
+  f.name = std::to_string(number);
   f.approaches = kAll;
   switch (number) {
     case 5:

@@ -94,7 +94,8 @@ TEST(ShardCli, GapShardsOfFilesMergeToTheSingleRunUnreadableIncluded) {
 
 TEST(ShardCli, SweepShardsMergeToTheSingleSweep) {
   const fs::path dir = fresh("sweep");
-  const std::string sweep = "sweep --figure 9 --runs 2 --steps 300 --jobs 2 --no-plot ";
+  // Figure 9 and the ablation, which shards name "ablation".
+  const std::string sweep = "sweep --figure 9,ablation --runs 2 --steps 300 --jobs 2 --no-plot ";
   ASSERT_EQ(coba_run(sweep + "--out " + (dir / "single").string()).code, 0);
   for (const char* k : {"1", "2"}) {
     const CommandRun part = coba_run(sweep + "--out " + (dir / "runs").string() + " --shard " + k + "/2 --shard-file " +
@@ -108,6 +109,9 @@ TEST(ShardCli, SweepShardsMergeToTheSingleSweep) {
   ASSERT_EQ(merged.code, 0) << merged.err;
   EXPECT_TRUE(contains(merged.output, "csv: ")) << merged.output;
   EXPECT_EQ(slurp(dir / "single-merged" / "fig9.csv"), slurp(dir / "single" / "fig9.csv"));
+  EXPECT_EQ(slurp(dir / "single-merged" / "ablation.csv"), slurp(dir / "single" / "ablation.csv"));
+  EXPECT_EQ(slurp(dir / "single-merged" / "ablation.md"), slurp(dir / "single" / "ablation.md"));
+  EXPECT_TRUE(contains(slurp(dir / "s1.json"), R"("figures":[9,"ablation"])"));
   std::string script = slurp(dir / "single-merged" / "fig9.gp");
   for (std::size_t at; (at = script.find("single-merged")) != std::string::npos;) script.replace(at, 13, "single");
   EXPECT_EQ(script, slurp(dir / "single" / "fig9.gp"));

@@ -135,8 +135,10 @@ def test_sweep_run_defaults_and_errors():
     assert mine == sim.sweep_run(5, 0, 1, "traderbots", steps=300, seed=4, config=config)
     assert mine["format"] == "coba-sweep-run 1" and len(mine["fingerprint"]) > 0
     assert mine["fingerprint"] != sim.sweep_run(5, 0, 1, "traderbots", steps=301, seed=4, config=config)["fingerprint"]
-    with pytest.raises(ValueError, match="expected 5, 6, 7, 8 or 9, not 4"):
+    with pytest.raises(ValueError, match="expected 5, 6, 7, 8, 9 or 'ablation', not 4"):
         sim.figure(4)
+    with pytest.raises(ValueError, match="not 'fig5'"):
+        sim.figure("fig5")
     with pytest.raises(IndexError, match="point 99 is out of range"):
         sim.sweep_run(5, 99, 0, "coba", steps=10)
     with pytest.raises(IndexError, match="run -1"):
@@ -168,6 +170,20 @@ def test_sweep_equals_coba_sweep(tmp_path):
         assert files[number]["csv"] == expected
         assert (tmp_path / "py" / f"fig{number}.csv").read_text() == expected
         assert str(tmp_path / "py" / f"fig{number}.csv") in (tmp_path / "py" / f"fig{number}.gp").read_text()
+
+
+def test_the_ablation_equals_coba_sweeps(tmp_path):
+    f = sim.figure("ablation")
+    assert f["name"] == "ablation" and f["number"] == 0 and f["parameter"] == "variant"
+    assert [p["label"] for p in f["points"]][0] == "as read" and len(f["points"]) == 7
+    cli("sweep", "--figures", "ablation,9", "--runs", "2", "--steps", "800", "--out", tmp_path / "cli", "--no-plot")
+    files = sim.sweep(("ablation", 9), 2, steps=800, out=tmp_path / "py")
+    assert list(files) == ["ablation", 9]
+    assert [t["figure"] for t in sim.sweep_plan(["ablation"], 1)][:1] == ["ablation"]
+    for name in ("ablation.csv", "ablation.md", "fig9.csv"):
+        assert (tmp_path / "py" / name).read_text() == (tmp_path / "cli" / name).read_text()
+    assert files["ablation"]["markdown"] == (tmp_path / "cli" / "ablation.md").read_text()
+    assert "markdown" not in files[9]
 
 
 def test_sweep_plan_and_figures_refuse_what_is_not_the_sweep():

@@ -2,7 +2,9 @@
 // over a figure's axis while Table 1 fixes the rest, every point run R times
 // per approach with seeds seed, seed+1, ... (the same seeds at every point and
 // for every approach: the sites of a run do not depend on the team, so the
-// approaches are compared on the same arrivals). docs/reproduction.md.
+// approaches are compared on the same arrivals). The ablation of issue 19 is
+// a figure of the same kind whose points are named variants of the base
+// config instead of values of one parameter. docs/reproduction.md.
 #pragma once
 
 #include <array>
@@ -11,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "coba/sim/config.hpp"
@@ -27,22 +30,47 @@ struct SweepPoint {
 };
 
 /// A figure: what it varies and which approaches it compares.
-/// Invariants: points non-empty with distinct labels; approaches non-empty.
+/// Invariants: points non-empty with distinct labels; approaches non-empty,
+/// CoBA first when it is compared; name == std::to_string(number) when
+/// number != 0.
 struct Figure {
-  int number = 0;
-  std::string parameter;  ///< the axis: "n_r", "lambda", "mu2", "composition", "mu1"
+  int number = 0;    ///< the paper's figure number; 0 for the ablation, which is no figure of the paper
+  std::string name;  ///< as `--figure` names it: "5", ..., "9", "ablation"
+  std::string parameter;  ///< the axis: "n_r", "lambda", "mu2", "composition", "mu1", "variant"
   std::string title;
   std::vector<SweepPoint> points;
   std::vector<Approach> approaches;
 };
 
-/// The figures `coba sweep` knows.
+/// The paper's figures `coba sweep` knows.
 inline constexpr std::array<int, 5> kFigureNumbers = {5, 6, 7, 8, 9};
+/// The name of the ablation figure (issue 19), the one figure not of the paper.
+inline constexpr std::string_view kAblationFigure = "ablation";
 
 /// Figure 5 (n_r in equal thirds), 6 (λ), 7 (μ₂), 8 (Table 2's compositions),
 /// 9 (μ₁, CoBA only), each point `base` with the one parameter changed.
 /// nullopt for another number. Requires validate(base) empty.
 [[nodiscard]] std::optional<Figure> make_figure(int number, const SimConfig& base);
+/// A figure by its name: "5", ..., "9" as make_figure(int), or "ablation"
+/// (one point per ablation_variants() entry, all three approaches).
+/// nullopt for another name. Requires validate(base) empty.
+[[nodiscard]] std::optional<Figure> make_figure(std::string_view name, const SimConfig& base);
+
+/// The stem of a figure's files and of its runs' folder: "fig5", ..., "ablation".
+[[nodiscard]] std::string figure_stem(const Figure& figure);
+
+/// A point of the ablation: the base config with some of issue 19's
+/// modelling switches set to the model before issue 19 (or, for the
+/// sections, to another grid), the rest of the base left as it is, so that
+/// a variant stays right when the defaults change.
+struct AblationVariant {
+  std::string_view label;     ///< the point's label: "urgency off", ...
+  std::string_view switches;  ///< what it sets, as the Markdown table shows it
+  void (*apply)(SimConfig&);
+};
+
+/// The ablation's points, in order ("as read", the base unchanged, first).
+[[nodiscard]] std::span<const AblationVariant> ablation_variants();
 
 /// One run of a sweep: a point, a run index (seed = base seed + run) and an approach.
 struct SweepRun {
