@@ -230,6 +230,15 @@ int SimConfig::robot_count() const {
   return n;
 }
 
+SimConfig before_readings(SimConfig base) {
+  base.site.urgent_fraction = 0.0;
+  base.coordination.busy_bidders = false;
+  base.coordination.busy_relays = false;
+  base.coordination.auctioneer_relays = false;
+  base.comm.sections = {1, 1};
+  return base;
+}
+
 std::vector<model::Problem> validate(const SimConfig& c) {
   std::vector<model::Problem> out;
   for (const auto& [side, path] : {std::pair{c.width, "/arena/width"}, std::pair{c.height, "/arena/height"}}) {

@@ -41,7 +41,7 @@ def test_run_equals_coba_sim_json(tmp_path, approach):
     assert mine["type"] == "run" and mine["seed"] == 7 and mine["approach"] == approach and mine["steps"] == STEPS
     assert mine["sites_issued"] > 0 and mine["nct"] + mine["nft"] + mine["open"] == mine["sites_issued"]
     assert mine["success_pct"] == pytest.approx(100 * mine["nct"] / mine["sites_issued"])
-    assert mine["busy_bids"] == 0 and mine["stats"]["sites_open"] == mine["open"]
+    assert mine["busy_bids"] > 0 and mine["stats"]["sites_open"] == mine["open"]  # busy robots bid (readings A4–A6)
     assert all(isinstance(mine[k], int) for k in ("seed", "nct", "nft", "open", "sites_issued", "candidate_absent"))
     assert all(isinstance(v, int) for k, v in mine["stats"].items() if k in ("nct", "nft", "sites_issued"))
 
@@ -175,7 +175,7 @@ def test_sweep_equals_coba_sweep(tmp_path):
 def test_the_ablation_equals_coba_sweeps(tmp_path):
     f = sim.figure("ablation")
     assert f["name"] == "ablation" and f["number"] == 0 and f["parameter"] == "variant"
-    assert [p["label"] for p in f["points"]][0] == "as read" and len(f["points"]) == 7
+    assert [p["label"] for p in f["points"]][0] == "as read" and len(f["points"]) == 8
     cli("sweep", "--figures", "ablation,9", "--runs", "2", "--steps", "800", "--out", tmp_path / "cli", "--no-plot")
     files = sim.sweep(("ablation", 9), 2, steps=800, out=tmp_path / "py")
     assert list(files) == ["ablation", 9]

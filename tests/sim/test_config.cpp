@@ -36,12 +36,19 @@ TEST(SimConfig, Table1FileHoldsTheDefaults) {
   EXPECT_EQ(r.config.steps, 100000);
 }
 
-TEST(SimConfig, UrgentFileIsTable1WithEverySiteUrgentAndNoWait) {
-  const ConfigRead r = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/urgent.json");
+TEST(SimConfig, TheDefaultsAreTheReadingsAndBeforeReadingsTurnsEachOff) {
+  const SimConfig read;
+  EXPECT_EQ(read.site.urgent_fraction, 1.0);
+  EXPECT_EQ(read.site.urgent_wait, 0);
+  EXPECT_TRUE(read.coordination.busy_bidders && read.coordination.busy_relays && read.coordination.auctioneer_relays);
+  EXPECT_EQ(read.comm.sections, (std::array<int, 2>{1, 1}));
+  const ConfigRead r = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/before-readings.json");
   ASSERT_TRUE(r.ok()) << r.describe();
   SimConfig expected;
-  expected.site.urgent_fraction = 1.0;
-  expected.site.urgent_wait = 0;
+  expected.site.urgent_fraction = 0.0;
+  expected.coordination.busy_bidders = false;
+  expected.coordination.busy_relays = false;
+  expected.coordination.auctioneer_relays = false;
   EXPECT_EQ(write_config(r.config), write_config(expected));
 }
 
@@ -110,8 +117,8 @@ TEST(SimConfig, ValuesOutOfRangeAreAllReportedWithTheirPaths) {
 }
 
 TEST(SimConfig, UrgencyMembersAreReadWrittenAndCheckedWithTheirPaths) {
-  // Defaults: the model before issue 19 (nothing urgent, no wait).
-  EXPECT_EQ(SimConfig{}.site.urgent_fraction, 0.0);
+  // Defaults: the reading (every site urgent, no wait).
+  EXPECT_EQ(SimConfig{}.site.urgent_fraction, 1.0);
   EXPECT_EQ(SimConfig{}.site.urgent_wait, 0);
   const ConfigRead r = parse_config(R"({"format": "coba-sim-config 1", "site": {"urgent_fraction": 0.25, "urgent_wait": 120}})", "mem");
   ASSERT_TRUE(r.ok()) << r.describe();
@@ -201,7 +208,7 @@ TEST(SimConfig, SizesAndRatesBeyondTheLimitsAreRefused) {
   EXPECT_EQ(r.describe(), "big.json: at /arrivals/lambda: lambda 1e+308 per 10000 steps is too high: at most 100 sites a step "
                           "(the limit of docs/sim.md)");
   // The sample configs keep well within.
-  for (const char* name : {"table1.json", "table1-saturated.json"}) {
+  for (const char* name : {"table1.json", "table1-saturated.json", "before-readings.json"}) {
     const ConfigRead sample = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/" + name);
     EXPECT_TRUE(sample.ok()) << sample.describe();
   }

@@ -245,7 +245,8 @@ TEST(Subcontracting, RunsWithSubcontractsAndRetriesAreDeterministic) {
   EXPECT_GT(a.coordination.reports.retries, 0);
 }
 
-/// busy_config() with busy robots bidding and relaying (readings A4–A6).
+/// busy_config() with busy robots bidding and relaying (readings A4–A6:
+/// the defaults, spelt out so the tests keep them).
 SimConfig busy_bidding_config(double mu2) {
   SimConfig c = busy_config(mu2);
   c.coordination.busy_bidders = true;
@@ -359,7 +360,7 @@ TEST(BusyRobots, ABusyRobotBidsOnInsertingTheLeafAfterItsCommitments) {
 }
 
 TEST(BusyRobots, WithoutTheSwitchesABusyRobotNeitherBidsNorRelays) {
-  const SimConfig c = busy_config(120.0);
+  const SimConfig c = before_readings(busy_config(120.0));
   World world(c, 2);
   Coordinator coordinator(c, Approach::Coba, 2, c.robot_count());
   int busy = -1, auctioneer = -1;

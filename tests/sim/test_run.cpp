@@ -69,7 +69,8 @@ TEST(Run, CountsAddUp) {
     EXPECT_EQ(count(EventKind::SiteCompleted), s.nct);
     EXPECT_EQ(count(EventKind::SiteFailed), s.nft);
     EXPECT_EQ(count(EventKind::SubnetworkChanged), s.subnetwork_changes);
-    EXPECT_EQ(r.coordination.busy_bids, 0);  // only idle robots bid in today's model
+    EXPECT_GT(r.coordination.busy_bids, 0);  // busy robots bid (readings A4–A6)
+    EXPECT_EQ(run_simulation(before_readings(c), {.seed = seed, .steps = 2000, .trace = false}).coordination.busy_bids, 0);
   }
   EXPECT_GT(open, 0);  // some sites are open at the end, or the first check tests nothing
 }

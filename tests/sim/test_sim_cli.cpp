@@ -3,6 +3,9 @@
 // code 2, the trace file, --runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -143,7 +146,9 @@ TEST(SimCli, JsonGivesTheRunsFiguresAtFullPrecision) {
   const nlohmann::json& stats = doc.at("stats");
   EXPECT_TRUE(stats.at("nct").is_number_integer());
   EXPECT_EQ(stats.at("nct").get<std::int64_t>(), std::stoll(line_value(text.output, "nct")));
-  EXPECT_EQ(stats.at("mean_subnetworks").get<double>(), std::stod(line_value(text.output, "mean_subnetworks")));
+  // The text rounds for reading (io::human_number: six significant digits).
+  const double full = stats.at("mean_subnetworks").get<double>();
+  EXPECT_NEAR(full, std::stod(line_value(text.output, "mean_subnetworks")), 5e-6 * std::max(1.0, full));
   for (const char* name : {"steps", "sites_issued", "nft", "auctions", "messages_lost"}) EXPECT_TRUE(stats.contains(name)) << name;
 
   // With --runs: a line per run, then the means and deviations.
@@ -189,7 +194,7 @@ void expect_run_object(const nlohmann::json& one, const std::string& approach) {
   } else {
     EXPECT_TRUE(one.at("success_pct").is_null()) << one;
   }
-  EXPECT_EQ(at("busy_bids"), 0);  // only idle robots bid in today's model
+  EXPECT_GE(at("busy_bids"), 0);  // busy robots bid (readings A4–A6); 0 with before-readings.json
   // The headline repeats the statistics under their names.
   const nlohmann::json& stats = one.at("stats");
   EXPECT_EQ(stats.at("sites_open"), one.at("open"));

@@ -171,18 +171,20 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
   read.site.urgent_fraction = 0.5;
   read.coordination.busy_bidders = true;
   read.coordination.busy_relays = true;
+  read.coordination.auctioneer_relays = true;
   read.comm.sections = {4, 2};
   ASSERT_TRUE(validate(read).empty());
   const std::string urgent = "/site/urgent_fraction", bidders = "/coordination/busy_bidders", relays = "/coordination/busy_relays",
-                    sections = "/communication/sections";
+                    auctioneer = "/coordination/auctioneer_relays", sections = "/communication/sections";
   const std::vector<std::pair<std::string, std::set<std::string>>> expected = {
       {"as read", {}},
       {"urgency off", {urgent}},
       {"idle bidders only", {bidders}},
       {"idle relays only", {relays}},
+      {"auctioneer never relays", {auctioneer}},
       {"sections 2x2", {sections}},
       {"sections 3x3", {sections}},
-      {"model before issue 19", {urgent, bidders, relays, sections}},
+      {"model before issue 19", {urgent, bidders, relays, auctioneer, sections}},
   };
   const auto f = make_figure("ablation", read);
   ASSERT_TRUE(f);
@@ -200,18 +202,20 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
   EXPECT_EQ(f->points[1].config.site.urgent_fraction, 0.0);
   EXPECT_FALSE(f->points[2].config.coordination.busy_bidders);
   EXPECT_FALSE(f->points[3].config.coordination.busy_relays);
-  EXPECT_EQ(f->points[4].config.comm.sections, (std::array<int, 2>{2, 2}));
-  EXPECT_EQ(f->points[5].config.comm.sections, (std::array<int, 2>{3, 3}));
-  const SimConfig& before = f->points[6].config;
+  EXPECT_FALSE(f->points[4].config.coordination.auctioneer_relays);
+  EXPECT_EQ(f->points[5].config.comm.sections, (std::array<int, 2>{2, 2}));
+  EXPECT_EQ(f->points[6].config.comm.sections, (std::array<int, 2>{3, 3}));
+  const SimConfig& before = f->points[7].config;
   EXPECT_EQ(before.site.urgent_fraction, 0.0);
-  EXPECT_FALSE(before.coordination.busy_bidders || before.coordination.busy_relays);
+  EXPECT_FALSE(before.coordination.busy_bidders || before.coordination.busy_relays || before.coordination.auctioneer_relays);
   EXPECT_EQ(before.comm.sections, (std::array<int, 2>{1, 1}));
 
   // A run's fingerprint differs between two variants exactly where their
-  // configs do: over issue 19's base every variant is another config; over
-  // the defaults (the model before issue 19 today) the switches change
-  // nothing, and only the sections' variants are other runs.
-  for (const SimConfig& base : {read, SimConfig{}}) {
+  // configs do. Over the defaults (the model as read) every variant is
+  // another config; over the model before issue 19 only the sections'
+  // variants are.
+  const auto before_figure = make_figure("ablation", before);
+  for (const SimConfig& base : {read, SimConfig{}, before}) {
     const auto g = make_figure("ablation", base);
     for (std::size_t i = 0; i < g->points.size(); ++i) {
       for (std::size_t j = 0; j < g->points.size(); ++j) {
@@ -224,8 +228,11 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
     }
   }
   const auto defaults = make_figure("ablation", SimConfig{});
-  EXPECT_EQ(run_fingerprint(*defaults, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*defaults, {6, 0, Approach::Coba}, 2000, 7));
-  EXPECT_NE(run_fingerprint(*defaults, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*defaults, {4, 0, Approach::Coba}, 2000, 7));
+  for (std::size_t k = 1; k < defaults->points.size(); ++k) {
+    EXPECT_NE(run_fingerprint(*defaults, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*defaults, {k, 0, Approach::Coba}, 2000, 7))
+        << defaults->points[k].label;
+  }
+  EXPECT_EQ(run_fingerprint(*before_figure, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*before_figure, {7, 0, Approach::Coba}, 2000, 7));
 }
 
 SweepRunResult result(std::int64_t nct, std::int64_t nft, std::int64_t issued) {

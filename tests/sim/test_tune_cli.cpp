@@ -3,6 +3,9 @@
 // and bad input with its message and exit code 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -125,17 +128,19 @@ TEST(TuneCli, JsonGivesTheFittedParametersAndObjectiveAtFullPrecision) {
   EXPECT_EQ(doc.at("status"), line_value(text.output, "status"));
   EXPECT_EQ(doc.at("runs_per_evaluation"), 2);
   EXPECT_EQ(doc.at("start").at("mu1"), 300.0);
-  // The best point and objectives are the text's to the last digit (shortest round-trip digits there).
+  // The best point and objectives are the text's, which rounds them for
+  // reading (io::human_number: six significant digits); JSON has every digit.
   const nlohmann::json& best = doc.at("best");
   std::istringstream printed(line_value(text.output, "best"));  // "mu1 X sigma1 Y tau Z"
   std::string word;
   double mu1 = 0.0, sigma1 = 0.0, tau = 0.0;
   printed >> word >> mu1 >> word >> sigma1 >> word >> tau;
-  EXPECT_EQ(best.at("mu1").get<double>(), mu1);
-  EXPECT_EQ(best.at("sigma1").get<double>(), sigma1);
-  EXPECT_EQ(best.at("tau").get<double>(), tau);
+  const auto rounded_alike = [](double full, double shown) { return std::abs(full - shown) <= 5e-6 * std::max(1.0, std::abs(full)); };
+  EXPECT_TRUE(rounded_alike(best.at("mu1").get<double>(), mu1)) << best;
+  EXPECT_TRUE(rounded_alike(best.at("sigma1").get<double>(), sigma1)) << best;
+  EXPECT_TRUE(rounded_alike(best.at("tau").get<double>(), tau)) << best;
   for (const char* name : {"best_objective", "start_objective", "gain", "gain_standard_error", "best_standard_error"}) {
-    EXPECT_EQ(doc.at(name).get<double>(), std::stod(line_value(text.output, name))) << name;
+    EXPECT_TRUE(rounded_alike(doc.at(name).get<double>(), std::stod(line_value(text.output, name)))) << name;
   }
   EXPECT_EQ(doc.at("stats").at("evaluations"), 4);
   EXPECT_EQ(doc.at("stats").at("simulated_runs"), 8);

@@ -72,14 +72,14 @@ const std::vector<Recorded> kBefore = {
 };
 
 SimConfig recorded_config(double mu2, Approach a) {
-  SimConfig c;
+  SimConfig c = before_readings(SimConfig{});
   c.comm.mu2 = mu2;
   c.arrivals.period = 2000.0;
   c.approach = a;
   return c;
 }
 
-TEST(Urgency, TheDefaultsGiveTheStatisticsOfTheModelBefore) {
+TEST(Urgency, BeforeReadingsGivesTheStatisticsOfTheModelBefore) {
   for (const Recorded& k : kBefore) {
     const RunResult r = run_simulation(recorded_config(k.mu2, k.approach), {.seed = k.seed, .steps = 12000, .trace = false});
     const auto [h, text] = digest(r);

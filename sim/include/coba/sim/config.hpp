@@ -89,8 +89,8 @@ struct DurationRange {
 /// every range as DurationRange says; 0 <= urgent_fraction <= 1;
 /// urgent_wait >= 0.
 ///
-/// Urgency (docs/sim.md, readings A2, M2; an ablation switch whose default
-/// keeps the model before issue 19): each site is urgent with probability
+/// Urgency (docs/sim.md, readings A2, M2; an ablation switch, 0 for the
+/// model before issue 19): each site is urgent with probability
 /// urgent_fraction, drawn last from its own stream so that no other draw of
 /// the site changes. An urgent site whose allocation round is candidate
 /// absent (Def. 3) at or after discovered_at + urgent_wait fails at
@@ -98,7 +98,7 @@ struct DurationRange {
 struct SiteConfig {
   double deadline = 3000.0;
   double scatter = 10.0;
-  double urgent_fraction = 0.0;      ///< share of sites that are urgent; 0: none (the model before issue 19)
+  double urgent_fraction = 1.0;      ///< share of sites that are urgent (reading A2: all); 0: none, the model before issue 19
   std::int64_t urgent_wait = 0;      ///< steps after discovery before a candidate-absent round fails an urgent site
   DurationRange find{40.0, 80.0};
   DurationRange garbage{80.0, 160.0};
@@ -123,9 +123,9 @@ struct SiteConfig {
 /// each leaf it cannot do; false: it never relays, the model before issue 19.
 struct CoordinationConfig {
   std::int64_t reauction_interval = 50;  ///< steps between auctions of a site nobody could take
-  bool busy_bidders = false;
-  bool busy_relays = false;
-  bool auctioneer_relays = false;
+  bool busy_bidders = true;       ///< reading A4 (false: the model before issue 19)
+  bool busy_relays = true;        ///< reading A5
+  bool auctioneer_relays = true;  ///< reading A7
 };
 
 /// Invariants: 0 < width, height <= kMaxArenaSide; 0 <= steps <= kMaxSteps;
@@ -150,6 +150,12 @@ struct SimConfig {
 
   [[nodiscard]] int robot_count() const;
 };
+
+/// `base` with each of issue 19's readings turned back (docs/sim.md, *The
+/// paper's model, as read*): nothing urgent, only idle robots bid or relay,
+/// the auctioneer never relays, one section. Over the defaults it is
+/// data/paper/before-readings.json: the model before the readings.
+[[nodiscard]] SimConfig before_readings(SimConfig base);
 
 /// Invariant: ok() ⇔ error.message empty and problems empty; then `config`
 /// holds the file's values over the defaults and validates.
