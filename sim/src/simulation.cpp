@@ -58,6 +58,9 @@ std::vector<std::pair<std::string, double>> stat_items(const RunResult& r) {
       {"nft_undiscovered", d(s.nft_undiscovered)},
       {"auctions_absent_def3", d(c.absent_def3)},
       {"auctions_no_capable_robot", d(c.no_capable_robot)},
+      // The link model's calibration (docs/sim.md), appended likewise.
+      {"mean_reach", s.steps > 0 ? s.reach_sum / d(s.steps) : 0.0},
+      {"discoveries_with_every_type", d(s.discoveries_with_every_type)},
   };
 }
 

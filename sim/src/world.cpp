@@ -1,6 +1,7 @@
 #include "coba/sim/world.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "coba/sim/random.hpp"
@@ -82,11 +83,13 @@ void World::update_topology(Trace& trace) {
   // Three buffers in turn (previous, current, next): no allocation per step.
   compute_topology(positions_, config_.comm, Sections::of(config_), next_topology_, grid_);
   moved_subnetwork_ = robots_whose_subnetwork_changed(topology_, next_topology_);
-  if (!moved_subnetwork_.empty()) {
-    // Sizes once per step, not a count per changed robot (n² when many move).
-    component_size_.assign(next_topology_.component.size(), 0);
-    for (const int label : next_topology_.component) ++component_size_[static_cast<std::size_t>(label)];
-  }
+  // Sizes once per step, not a count per changed robot (n² when many move).
+  component_size_.assign(next_topology_.component.size(), 0);
+  for (const int label : next_topology_.component) ++component_size_[static_cast<std::size_t>(label)];
+  double pairs = 0.0;
+  for (const int size : component_size_) pairs += static_cast<double>(size) * size;
+  const auto n = static_cast<double>(component_size_.size());
+  stats_.reach_sum += n > 0 ? pairs / (n * n) : 0.0;
   for (const int r : moved_subnetwork_) {
     const int label = next_topology_.component[static_cast<std::size_t>(r)];
     const int size = component_size_[static_cast<std::size_t>(label)];
@@ -110,6 +113,11 @@ void World::discover(Trace& trace) {
       site.finder = static_cast<int>(r);
       site.discovered_at = now_;
       ++stats_.sites_discovered;
+      std::array<bool, kTypeCount> present{};
+      for (std::size_t m = 0; m < robots_.size(); ++m) {
+        if (topology_.same_subnetwork(static_cast<int>(r), static_cast<int>(m))) present[static_cast<std::size_t>(robots_[m].type)] = true;
+      }
+      stats_.discoveries_with_every_type += std::all_of(present.begin(), present.end(), [](bool p) { return p; }) ? 1 : 0;
       discovered_now_.push_back(id);
       trace.add({.step = now_, .kind = EventKind::SiteDiscovered, .site = id, .robot = static_cast<int>(r)});
       break;

@@ -199,6 +199,44 @@ TEST(WorldInvariants, ShortRunsKeepRobotsSitesAndCountsConsistent) {
   }
 }
 
+/// The world alone (no coordination) for `steps` steps at μ₂ = mu2.
+WorldStats explore_only(double mu2, int steps) {
+  SimConfig c;
+  c.comm.mu2 = mu2;
+  c.arrivals.period = 500.0;  // many sites, for many discoveries
+  World world(c, 3);
+  Trace trace(false);
+  for (int t = 0; t < steps; ++t) {
+    world.begin_step(trace);
+    world.end_step(trace);
+  }
+  return world.stats();
+}
+
+TEST(WorldCalibration, ReachAndTeamsAtDiscoveryFollowTheLinkModel) {
+  const int n = SimConfig{}.robot_count();
+  // Nobody hears anybody: a robot reaches itself (1/n of the team) and its
+  // sub-network never holds all three types.
+  const WorldStats deaf = explore_only(1e-3, 3000);
+  EXPECT_NEAR(deaf.reach_sum / static_cast<double>(deaf.steps), 1.0 / n, 1e-12);
+  ASSERT_GT(deaf.sites_discovered, 0);
+  EXPECT_EQ(deaf.discoveries_with_every_type, 0);
+  // Everybody hears everybody: the whole team, at every discovery.
+  const WorldStats loud = explore_only(1e4, 3000);
+  EXPECT_NEAR(loud.reach_sum / static_cast<double>(loud.steps), 1.0, 1e-12);
+  ASSERT_GT(loud.sites_discovered, 0);
+  EXPECT_EQ(loud.discoveries_with_every_type, loud.sites_discovered);
+  // In between, monotone in μ₂ (the same positions: motion does not depend on hearing).
+  double previous = 0.0;
+  for (const double mu2 : {40.0, 80.0, 120.0, 180.0}) {
+    const WorldStats s = explore_only(mu2, 3000);
+    const double reach = s.reach_sum / static_cast<double>(s.steps);
+    EXPECT_GE(reach, previous) << mu2;
+    EXPECT_LE(s.discoveries_with_every_type, s.sites_discovered);
+    previous = reach;
+  }
+}
+
 TEST(World, CompletesOnlyDiscoveredSitesBeforeTheirDeadline) {
   SimConfig c;
   c.arrivals.period = 50.0;

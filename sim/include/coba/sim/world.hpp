@@ -46,6 +46,12 @@ struct WorldStats {
   std::int64_t nft_undiscovered = 0;  ///< sites whose deadline passed before any robot found them
   std::int64_t subnetwork_changes = 0;  ///< robot-steps at which a robot's sub-network changed
   double subnetworks_sum = 0.0;         ///< Σ over steps of the number of sub-networks
+  /// The link model's calibration measures (docs/sim.md, *Calibrating the
+  /// link model*): Σ over steps of the reach Σ_C |C|² / n_r² (the share of
+  /// the team a robot can talk to, on average), and the discoveries whose
+  /// finder's sub-network held a robot of every type.
+  double reach_sum = 0.0;
+  std::int64_t discoveries_with_every_type = 0;
 };
 
 class World {
