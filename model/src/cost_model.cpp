@@ -73,6 +73,7 @@ using detail::allen_between;
 /// interval-point constraints (the model does not place milestones).
 struct Serial {
   double cost = 0.0, duration = 0.0, earliest_start = 0.0;
+  std::vector<std::pair<int, double>> leaves;  ///< (leaf, its start after the first leaf's), in order
 };
 
 std::optional<Serial> serial_plan(const Instance& inst, const IndexedInstance& ix, int robot, int top,
@@ -83,6 +84,7 @@ std::optional<Serial> serial_plan(const Instance& inst, const IndexedInstance& i
   Point2 at = r.position;
   double t = 0.0;
   double first_travel = 0.0;
+  std::vector<std::pair<int, double>> plan_leaves;
   for (std::size_t k = 0; k < leaves.size(); ++k) {
     const int leaf = leaves[k];
     if (!capable(ix, robot, leaf)) return std::nullopt;
@@ -92,6 +94,7 @@ std::optional<Serial> serial_plan(const Instance& inst, const IndexedInstance& i
     t += travel;
     const LeafCost lc = leaf_cost(inst, ix, robot, leaf);
     start[static_cast<std::size_t>(leaf)] = t;
+    plan_leaves.emplace_back(leaf, t - first_travel);
     t += lc.execute;
     end[static_cast<std::size_t>(leaf)] = t;
     at = n.location;
@@ -124,7 +127,19 @@ std::optional<Serial> serial_plan(const Instance& inst, const IndexedInstance& i
       if (!c.relation.has(allen_between(start[a], end[a], start[b], end[b]))) return std::nullopt;
     }
   }
-  return Serial{t, t - first_travel, first_travel};
+  return Serial{t, t - first_travel, first_travel, std::move(plan_leaves)};
+}
+
+/// The cheapest serial plan of `robot` over the solution subtrees of `node`
+/// (the first found among equals), or nullopt.
+std::optional<Serial> cheapest_serial(const Instance& inst, const IndexedInstance& ix, int robot, int node,
+                                      const std::vector<std::vector<int>>& subtrees) {
+  std::optional<Serial> best;
+  for (const auto& leaves : subtrees) {
+    auto plan = serial_plan(inst, ix, robot, node, leaves);
+    if (plan && (!best || plan->cost < best->cost)) best = std::move(plan);
+  }
+  return best;
 }
 
 /// Eq. 1's c^dec: `robot` executes its own decomposition, its leaves in the
@@ -141,7 +156,7 @@ Serial own_plan(const Instance& inst, const IndexedInstance& ix, int robot, cons
     t += travel + d.leaves[k].duration * type.work_factor;
     at = d.leaves[k].location;
   }
-  return {t, t - first_travel, first_travel};
+  return {t, t - first_travel, first_travel, {}};
 }
 
 /// Whether an award of `plan` on `node`, started as early as its earliest
@@ -216,11 +231,7 @@ std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& op
     for (int r = 0; r < robots; ++r) {
       if (!in_auction(r)) continue;
       // c^val: the auctioneer's decomposition (option inner_bids).
-      std::optional<Serial> best;
-      for (const auto& leaves : subtrees) {
-        const auto plan = serial_plan(instance, ix, r, node, leaves);
-        if (plan && (!best || plan->cost < best->cost)) best = plan;
-      }
+      std::optional<Serial> best = cheapest_serial(instance, ix, r, node, subtrees);
       // c^dec: the robot's own, when an award on it can meet the windows.
       std::optional<Serial> best_own;
       for (const auto& [owner, d] : own) {
@@ -239,6 +250,26 @@ std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& op
     }
   }
   return bids;
+}
+
+std::optional<SerialPlan> serial_plan_of(const Instance& instance, const std::string& robot, const std::string& node) {
+  Instance no_bids = instance;
+  no_bids.bids.clear();
+  const IndexedInstance ix = index_instance(no_bids);
+  const auto r = ix.ids.robot.find(robot);
+  const auto v = ix.ids.node.find(node);
+  if (r == ix.ids.robot.end() || v == ix.ids.node.end()) return std::nullopt;
+  std::vector<std::vector<int>> subtrees;
+  solution_subtrees(ix, v->second, subtrees);
+  const std::optional<Serial> best = cheapest_serial(instance, ix, r->second, v->second, subtrees);
+  if (!best) return std::nullopt;
+  SerialPlan out{best->cost, best->duration, best->earliest_start, {}};
+  for (const auto& [leaf, offset] : best->leaves) {
+    const TaskNode& n = instance.tree.nodes[static_cast<std::size_t>(leaf)];
+    const RobotType& t = instance.types[static_cast<std::size_t>(ix.robot_type[static_cast<std::size_t>(r->second)])];
+    out.leaves.push_back({n.id, offset, n.duration * t.work_factor});
+  }
+  return out;
 }
 
 std::vector<Reserve> model_reserves(const Instance& instance) {

@@ -178,11 +178,12 @@ void read_doc(const json& doc, SimConfig& c) {
     }
   }
   if (const json* k = root.find("coordination")) {
-    const ObjectReader r(*k, "/coordination", {"reauction_interval", "busy_bidders", "busy_relays", "auctioneer_relays"});
+    const ObjectReader r(*k, "/coordination", {"reauction_interval", "busy_bidders", "busy_relays", "auctioneer_relays", "inner_bids"});
     r.whole("reauction_interval", c.coordination.reauction_interval);
     r.boolean("busy_bidders", c.coordination.busy_bidders);
     r.boolean("busy_relays", c.coordination.busy_relays);
     r.boolean("auctioneer_relays", c.coordination.auctioneer_relays);
+    r.boolean("inner_bids", c.coordination.inner_bids);
   }
   if (const json* run = root.find("run")) {
     const ObjectReader r(*run, "/run", {"steps", "seed", "approach"});
@@ -235,6 +236,7 @@ SimConfig before_readings(SimConfig base) {
   base.coordination.busy_bidders = false;
   base.coordination.busy_relays = false;
   base.coordination.auctioneer_relays = false;
+  base.coordination.inner_bids = false;
   base.comm.sections = {1, 1};
   return base;
 }
@@ -360,7 +362,8 @@ std::string write_config(const SimConfig& c) {
   doc["coordination"] = {{"reauction_interval", c.coordination.reauction_interval},
                          {"busy_bidders", c.coordination.busy_bidders},
                          {"busy_relays", c.coordination.busy_relays},
-                         {"auctioneer_relays", c.coordination.auctioneer_relays}};
+                         {"auctioneer_relays", c.coordination.auctioneer_relays},
+                         {"inner_bids", c.coordination.inner_bids}};
   doc["run"] = {{"steps", c.steps}, {"seed", c.seed}, {"approach", to_string(c.approach)}};
   return doc.dump(2) + "\n";
 }

@@ -194,6 +194,7 @@ Coordinator::AuctionInstance Coordinator::auction_instance(const World& world, i
   model::CostModelOptions cost;
   cost.indirect_bids = approach_ == Approach::Coba;
   cost.auctioneer_relays = cost.indirect_bids && policy.auctioneer_relays;
+  cost.inner_bids = approach_ == Approach::Coba && policy.inner_bids;  // the baselines trade leaves
   const auto slot = [&](const std::string& id) {
     const int r = std::stoi(id.substr(1));
     return static_cast<std::size_t>(std::find(included.begin(), included.end(), r) - included.begin());
@@ -220,9 +221,9 @@ Coordinator::AuctionInstance Coordinator::auction_instance(const World& world, i
   return out;
 }
 
-heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const std::vector<int>& included, model::TaskTree tree,
-                                              const std::string& name) {
-  const AuctionInstance auction = auction_instance(world, a, included, std::move(tree), name);
+Coordinator::Cleared Coordinator::clear(const World& world, int a, const std::vector<int>& included, model::TaskTree tree,
+                                        const std::string& name) {
+  AuctionInstance auction = auction_instance(world, a, included, std::move(tree), name);
   stats_.busy_bids += auction.busy_bids;
   const model::Instance& inst = auction.instance;
   if (const auto problems = model::validate(inst); !problems.empty()) throw std::logic_error("auction instance: " + problems[0].describe());
@@ -230,7 +231,8 @@ heuristic::HeuristicResult Coordinator::clear(const World& world, int a, const s
   const model::IndexedInstance ix = model::index_instance(inst);
   heuristic::AllocateOptions options;
   options.direct_only = approach_ != Approach::Coba;
-  return heuristic::allocate(ix, method_of(approach_), options);
+  heuristic::HeuristicResult result = heuristic::allocate(ix, method_of(approach_), options);
+  return {std::move(result), std::move(auction.instance)};
 }
 
 bool Coordinator::accepts(const World& world, int e, const Task& task) const {
@@ -242,30 +244,48 @@ bool Coordinator::accepts(const World& world, int e, const Task& task) const {
   return start <= task.planned_start + 1e-9;
 }
 
-bool Coordinator::make_task(const World& world, int s, int a, const model::Award& award, Trace& trace, Made& out) {
+bool Coordinator::make_task(const World& world, int s, int a, const model::Award& award, const model::Instance& instance, Trace& trace,
+                            std::vector<Made>& out) {
   const Site& site = world.sites()[static_cast<std::size_t>(s)];
+  // The leaves the award covers, each with its start after the award's: the
+  // leaf itself, or (an inner node, eq. 1's c^val) the serial plan its bid
+  // was priced on, done by the winner one leaf after another.
+  std::vector<std::pair<Leaf, double>> leaves;
   Leaf leaf{};
-  if (!leaf_of(award.node, leaf)) throw std::logic_error("award on inner node " + award.node);  // no inner bids are made
+  if (leaf_of(award.node, leaf)) {
+    leaves.emplace_back(leaf, 0.0);
+  } else {
+    const auto plan = model::serial_plan_of(instance, award.robot, award.node);
+    if (!plan || award.winner != model::WinnerKind::Direct) throw std::logic_error("award on inner node " + award.node + " without a serial plan");
+    for (const model::SerialLeaf& l : plan->leaves) {
+      if (!leaf_of(l.node, leaf)) throw std::logic_error("serial plan of " + award.node + " with inner node " + l.node);
+      leaves.emplace_back(leaf, l.offset);
+    }
+  }
   const int winner = award.winner == model::WinnerKind::Reserve ? a : std::stoi(award.robot.substr(1));
   const int executor = award.winner == model::WinnerKind::Indirect ? std::stoi(award.executor.substr(1)) : winner;
   if (winner != a && !send(world, a, winner)) {  // the auctioneer tells itself at once
     ++stats_.awards_lost;
-    trace.add({.step = world.now(), .kind = EventKind::AwardLost, .site = s, .robot = winner, .value = static_cast<double>(leaf)});
+    trace.add({.step = world.now(), .kind = EventKind::AwardLost, .site = s, .robot = winner, .value = static_cast<double>(leaves.front().first)});
     return false;
   }
-  Task& t = out.task;
-  t.site = s;
-  t.leaf = leaf;
-  t.executor = executor;
-  t.relay = award.winner == model::WinnerKind::Indirect ? winner : -1;
-  t.phase = t.relay >= 0 ? TaskPhase::Relaying : TaskPhase::Travelling;
-  t.planned_start = static_cast<double>(world.now()) + award.start;
-  t.duration = site.duration[static_cast<std::size_t>(leaf)] *
-               config_.types[static_cast<std::size_t>(world.robots()[static_cast<std::size_t>(executor)].type)].work_factor;
-  t.work_left = t.duration;
-  t.assigned_at = world.now();
-  out.record = {world.now(), s, a, award.winner, winner, executor,
+  for (const auto& [l, offset] : leaves) {
+    Made m;
+    Task& t = m.task;
+    t.site = s;
+    t.leaf = l;
+    t.executor = executor;
+    t.relay = award.winner == model::WinnerKind::Indirect ? winner : -1;
+    t.phase = t.relay >= 0 ? TaskPhase::Relaying : TaskPhase::Travelling;
+    t.planned_start = static_cast<double>(world.now()) + award.start + offset;
+    t.duration = site.duration[static_cast<std::size_t>(l)] *
+                 config_.types[static_cast<std::size_t>(world.robots()[static_cast<std::size_t>(executor)].type)].work_factor;
+    t.work_left = t.duration;
+    t.assigned_at = world.now();
+    m.record = {world.now(), s, a, award.winner, winner, executor,
                 award.winner == model::WinnerKind::Indirect ? acquaintances_.degree(winner, executor) : 0.0, false};
+    out.push_back(m);
+  }
   return true;
 }
 
@@ -293,7 +313,8 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
 
   const std::vector<int> included = participants(world, a);
   trace.add({.step = world.now(), .kind = EventKind::AuctionOpened, .site = s, .robot = a, .value = static_cast<double>(included.size())});
-  const heuristic::HeuristicResult result = clear(world, a, included, site_task_tree(site, now), "site" + std::to_string(s));
+  const Cleared cleared = clear(world, a, included, site_task_tree(site, now), "site" + std::to_string(s));
+  const heuristic::HeuristicResult& result = cleared.result;
   if (result.status != heuristic::AllocationStatus::Allocated) {
     const bool absent = result.reason == heuristic::FailureReason::CandidateAbsent;
     ++(absent ? stats_.auctions_candidate_absent : stats_.auctions_failed_other);
@@ -316,12 +337,7 @@ void Coordinator::auction(World& world, int s, Trace& trace) {
   std::vector<Made> made;
   bool lost = false;
   for (const model::Award& award : result.allocation.awards) {
-    Made m;
-    if (make_task(world, s, a, award, trace, m)) {
-      made.push_back(m);
-    } else {
-      lost = true;
-    }
+    if (!make_task(world, s, a, award, cleared.instance, trace, made)) lost = true;
   }
   if (lost) {
     st.next_auction = world.now() + 1;
@@ -394,13 +410,14 @@ bool Coordinator::subcontract(World& world, int rejected, Trace& trace) {
   const std::vector<int> included = participants(world, relay);
   trace.add({.step = world.now(), .kind = EventKind::SubcontractOpened, .site = old.site, .robot = relay,
              .value = static_cast<double>(included.size())});
-  const heuristic::HeuristicResult result =
-      clear(world, relay, included, std::move(tree), "site" + std::to_string(old.site) + "-" + to_string(old.leaf));
-  Made m;
+  const Cleared cleared = clear(world, relay, included, std::move(tree), "site" + std::to_string(old.site) + "-" + to_string(old.leaf));
+  const heuristic::HeuristicResult& result = cleared.result;
+  std::vector<Made> one;
   if (result.status != heuristic::AllocationStatus::Allocated || result.allocation.awards.size() != 1 ||
-      !make_task(world, old.site, relay, result.allocation.awards[0], trace, m)) {
+      !make_task(world, old.site, relay, result.allocation.awards[0], cleared.instance, trace, one) || one.size() != 1) {
     return failed();
   }
+  Made& m = one.front();
   ++stats_.subcontracts_allocated;
   Task& gone = tasks_[static_cast<std::size_t>(rejected)];
   gone.phase = TaskPhase::Abandoned;

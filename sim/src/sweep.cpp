@@ -27,6 +27,7 @@ void urgency_off(SimConfig& c) { c.site.urgent_fraction = 0.0; }
 void idle_bidders(SimConfig& c) { c.coordination.busy_bidders = false; }
 void idle_relays(SimConfig& c) { c.coordination.busy_relays = false; }
 void auctioneer_never_relays(SimConfig& c) { c.coordination.auctioneer_relays = false; }
+void leaf_bids_only(SimConfig& c) { c.coordination.inner_bids = false; }
 
 /// The ablation's points: each the base with the switches it names set (one
 /// table; a new variant is one more line).
@@ -36,11 +37,12 @@ constexpr AblationVariant kAblation[] = {
     {"idle bidders only", "coordination.busy_bidders false", idle_bidders},
     {"idle relays only", "coordination.busy_relays false", idle_relays},
     {"auctioneer never relays", "coordination.auctioneer_relays false", auctioneer_never_relays},
+    {"leaf bids only", "coordination.inner_bids false", leaf_bids_only},
     {"sections 2x2", "communication.sections [2, 2]", [](SimConfig& c) { c.comm.sections = {2, 2}; }},
     {"sections 3x3", "communication.sections [3, 3]", [](SimConfig& c) { c.comm.sections = {3, 3}; }},
     {"model before issue 19",
      "site.urgent_fraction 0, coordination.busy_bidders false, coordination.busy_relays false, "
-     "coordination.auctioneer_relays false, communication.sections [1, 1]",
+     "coordination.auctioneer_relays false, coordination.inner_bids false, communication.sections [1, 1]",
      [](SimConfig& c) { c = before_readings(c); }},
 };
 

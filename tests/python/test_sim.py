@@ -175,7 +175,7 @@ def test_sweep_equals_coba_sweep(tmp_path):
 def test_the_ablation_equals_coba_sweeps(tmp_path):
     f = sim.figure("ablation")
     assert f["name"] == "ablation" and f["number"] == 0 and f["parameter"] == "variant"
-    assert [p["label"] for p in f["points"]][0] == "as read" and len(f["points"]) == 8
+    assert [p["label"] for p in f["points"]][0] == "as read" and len(f["points"]) == 9
     cli("sweep", "--figures", "ablation,9", "--runs", "2", "--steps", "800", "--out", tmp_path / "cli", "--no-plot")
     files = sim.sweep(("ablation", 9), 2, steps=800, out=tmp_path / "py")
     assert list(files) == ["ablation", 9]

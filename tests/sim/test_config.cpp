@@ -40,7 +40,8 @@ TEST(SimConfig, TheDefaultsAreTheReadingsAndBeforeReadingsTurnsEachOff) {
   const SimConfig read;
   EXPECT_EQ(read.site.urgent_fraction, 1.0);
   EXPECT_EQ(read.site.urgent_wait, 0);
-  EXPECT_TRUE(read.coordination.busy_bidders && read.coordination.busy_relays && read.coordination.auctioneer_relays);
+  EXPECT_TRUE(read.coordination.busy_bidders && read.coordination.busy_relays && read.coordination.auctioneer_relays &&
+              read.coordination.inner_bids);
   EXPECT_EQ(read.comm.sections, (std::array<int, 2>{1, 1}));
   const ConfigRead r = read_config_file(std::string(COBA_SOURCE_DIR) + "/data/paper/before-readings.json");
   ASSERT_TRUE(r.ok()) << r.describe();
@@ -49,6 +50,7 @@ TEST(SimConfig, TheDefaultsAreTheReadingsAndBeforeReadingsTurnsEachOff) {
   expected.coordination.busy_bidders = false;
   expected.coordination.busy_relays = false;
   expected.coordination.auctioneer_relays = false;
+  expected.coordination.inner_bids = false;
   EXPECT_EQ(write_config(r.config), write_config(expected));
 }
 

@@ -409,6 +409,49 @@ TEST(AuctioneerRelays, TheAuctioneerCanWinThroughAnAcquaintance) {
   EXPECT_GT(checked.world.nct, 0);
 }
 
+/// Awards of a whole `sweep` (garbage and obstacles) to one robot that is
+/// not the auctioneer, made at the same step: only an inner-node bid (eq. 1's
+/// c^val) can win both, since a bidder wins at most one award a round.
+/// Checks that the two are planned one after the other.
+int serial_sweeps(const SimConfig& c, Approach approach, std::uint64_t seed, int steps) {
+  World world(c, seed);
+  Coordinator coordinator(c, approach, seed, c.robot_count());
+  int found = 0;
+  (void)step_until(world, coordinator, steps, [&] {
+    for (int r = 0; r < c.robot_count(); ++r) {
+      const Task* garbage = nullptr;
+      const Task* obstacles = nullptr;
+      for (const int id : coordinator.queue(r)) {
+        const Task& t = coordinator.task(id);
+        if (t.assigned_at != world.now() || t.executor != r || world.sites()[static_cast<std::size_t>(t.site)].finder == r) continue;
+        if (t.leaf == Leaf::Garbage) garbage = &t;
+        if (t.leaf == Leaf::Obstacles) obstacles = &t;
+      }
+      if (garbage == nullptr || obstacles == nullptr || garbage->site != obstacles->site) continue;
+      ++found;
+      const Task& first = garbage->planned_start <= obstacles->planned_start ? *garbage : *obstacles;
+      const Task& second = &first == garbage ? *obstacles : *garbage;
+      EXPECT_GE(second.planned_start, first.planned_start + first.duration - 1e-9) << "seed " << seed << " step " << world.now();
+    }
+    return false;
+  });
+  return found;
+}
+
+TEST(InnerBids, CobaWinsAWholeSubtreeAndDoesItsLeavesOneAfterAnother) {
+  SimConfig c = busy_bidding_config(120.0);
+  c.site.push = {900.0, 1000.0};  // pushing costs more than sweeping: sweep bids win
+  int with = 0;
+  for (const std::uint64_t seed : {1ULL, 2ULL}) with += serial_sweeps(c, Approach::Coba, seed, 4000);
+  EXPECT_GT(with, 0);
+  SimConfig leaves_only = c;
+  leaves_only.coordination.inner_bids = false;
+  EXPECT_EQ(serial_sweeps(leaves_only, Approach::Coba, 1, 4000), 0);
+  EXPECT_EQ(serial_sweeps(c, Approach::TraderBots, 1, 4000), 0);  // the baselines trade leaves
+  const Checked checked = run_checked(c, Approach::Coba, 3, 3000);
+  EXPECT_GT(checked.world.nct, 0);
+}
+
 TEST(BusyRobots, ABaselineNeverUsesAnAcquaintance) {
   for (const Approach approach : {Approach::TraderBots, Approach::Cobos}) {
     const SimConfig c = busy_bidding_config(80.0);

@@ -172,19 +172,22 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
   read.coordination.busy_bidders = true;
   read.coordination.busy_relays = true;
   read.coordination.auctioneer_relays = true;
+  read.coordination.inner_bids = true;
   read.comm.sections = {4, 2};
   ASSERT_TRUE(validate(read).empty());
   const std::string urgent = "/site/urgent_fraction", bidders = "/coordination/busy_bidders", relays = "/coordination/busy_relays",
-                    auctioneer = "/coordination/auctioneer_relays", sections = "/communication/sections";
+                    auctioneer = "/coordination/auctioneer_relays", inner = "/coordination/inner_bids",
+                    sections = "/communication/sections";
   const std::vector<std::pair<std::string, std::set<std::string>>> expected = {
       {"as read", {}},
       {"urgency off", {urgent}},
       {"idle bidders only", {bidders}},
       {"idle relays only", {relays}},
       {"auctioneer never relays", {auctioneer}},
+      {"leaf bids only", {inner}},
       {"sections 2x2", {sections}},
       {"sections 3x3", {sections}},
-      {"model before issue 19", {urgent, bidders, relays, auctioneer, sections}},
+      {"model before issue 19", {urgent, bidders, relays, auctioneer, inner, sections}},
   };
   const auto f = make_figure("ablation", read);
   ASSERT_TRUE(f);
@@ -203,11 +206,13 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
   EXPECT_FALSE(f->points[2].config.coordination.busy_bidders);
   EXPECT_FALSE(f->points[3].config.coordination.busy_relays);
   EXPECT_FALSE(f->points[4].config.coordination.auctioneer_relays);
-  EXPECT_EQ(f->points[5].config.comm.sections, (std::array<int, 2>{2, 2}));
-  EXPECT_EQ(f->points[6].config.comm.sections, (std::array<int, 2>{3, 3}));
-  const SimConfig& before = f->points[7].config;
+  EXPECT_FALSE(f->points[5].config.coordination.inner_bids);
+  EXPECT_EQ(f->points[6].config.comm.sections, (std::array<int, 2>{2, 2}));
+  EXPECT_EQ(f->points[7].config.comm.sections, (std::array<int, 2>{3, 3}));
+  const SimConfig& before = f->points[8].config;
   EXPECT_EQ(before.site.urgent_fraction, 0.0);
-  EXPECT_FALSE(before.coordination.busy_bidders || before.coordination.busy_relays || before.coordination.auctioneer_relays);
+  EXPECT_FALSE(before.coordination.busy_bidders || before.coordination.busy_relays || before.coordination.auctioneer_relays ||
+               before.coordination.inner_bids);
   EXPECT_EQ(before.comm.sections, (std::array<int, 2>{1, 1}));
 
   // A run's fingerprint differs between two variants exactly where their
@@ -232,7 +237,7 @@ TEST(Sweep, EachAblationVariantSetsExactlyItsSwitches) {
     EXPECT_NE(run_fingerprint(*defaults, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*defaults, {k, 0, Approach::Coba}, 2000, 7))
         << defaults->points[k].label;
   }
-  EXPECT_EQ(run_fingerprint(*before_figure, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*before_figure, {7, 0, Approach::Coba}, 2000, 7));
+  EXPECT_EQ(run_fingerprint(*before_figure, {0, 0, Approach::Coba}, 2000, 7), run_fingerprint(*before_figure, {8, 0, Approach::Coba}, 2000, 7));
 }
 
 SweepRunResult result(std::int64_t nct, std::int64_t nft, std::int64_t issued) {

@@ -107,14 +107,14 @@ TEST(SweepCli, TheAblationIsAFigureOfVariantsWithItsTable) {
   const fs::path dir = fresh("ablation");
   const CommandRun r = sweep("--figures ablation --runs 2 --steps 2000 --jobs 2 --no-plot --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(contains(r.output, "runs_total: 48\n")) << r.output;  // 8 variants x 3 approaches x 2
+  EXPECT_TRUE(contains(r.output, "runs_total: 54\n")) << r.output;  // 9 variants x 3 approaches x 2
   EXPECT_TRUE(contains(r.output, "table: " + (dir / "ablation.md").string() + "\n")) << r.output;
-  EXPECT_TRUE(fs::exists(dir / "ablation" / "runs" / "p7-cobos-r1.json"));
+  EXPECT_TRUE(fs::exists(dir / "ablation" / "runs" / "p8-cobos-r1.json"));
   EXPECT_TRUE(fs::exists(dir / "ablation.gp"));
-  const std::vector<std::string> labels = {"as read",      "urgency off",  "idle bidders only",    "idle relays only", "auctioneer never relays",
+  const std::vector<std::string> labels = {"as read",      "urgency off",  "idle bidders only",    "idle relays only", "auctioneer never relays", "leaf bids only",
                                            "sections 2x2", "sections 3x3", "model before issue 19"};
   const auto rows = lines(slurp(dir / "ablation.csv"));
-  ASSERT_EQ(rows.size(), 1U + 8U * 3U);
+  ASSERT_EQ(rows.size(), 1U + 9U * 3U);
   EXPECT_TRUE(rows[0].ends_with(",success_pairs_cobos,dsuccess_pct_cobos_mean,dsuccess_pct_cobos_ci95")) << rows[0];
   for (std::size_t p = 0; p < labels.size(); ++p) {
     const std::string head = "ablation,variant," + std::to_string(p) + "," + labels[p] + "," + std::to_string(p) + ",";
@@ -129,7 +129,7 @@ TEST(SweepCli, TheAblationIsAFigureOfVariantsWithItsTable) {
   EXPECT_EQ(*table,
             "| variant | switches | runs | NCT CoBA | NCT TraderBots | NCT COBOS | NFT CoBA | NFT TraderBots | NFT COBOS "
             "| ΔNCT CoBA − TraderBots | ΔNCT CoBA − COBOS | ΔNFT CoBA − TraderBots | ΔNFT CoBA − COBOS |");
-  ASSERT_EQ(md.end() - table, 2 + 8);
+  ASSERT_EQ(md.end() - table, 2 + 9);
   for (std::size_t p = 0; p < labels.size(); ++p) {
     const std::string& row = *(table + 2 + static_cast<std::ptrdiff_t>(p));
     EXPECT_EQ(row.rfind("| " + labels[p] + " | ", 0), 0U) << row;

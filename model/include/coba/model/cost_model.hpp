@@ -25,6 +25,8 @@
 //   ancestors'. A c^val plan that cannot meet them loses to any c^dec plan.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "coba/model/instance.hpp"
@@ -34,6 +36,30 @@ namespace coba::model {
 /// Bids the cost model makes for `instance` (its robots, tree, acquaintances).
 /// Requires the instance, bids aside, to validate.
 [[nodiscard]] std::vector<Bid> model_bids(const Instance& instance, const CostModelOptions& options);
+
+/// The plan an inner-node bid's c^val is priced on: one robot doing the
+/// leaves of a solution subtree of the node one after another, travelling
+/// between them. Invariants: leaves non-empty, in execution order; the first
+/// offset 0, each offset >= the previous one's plus its duration (travel
+/// between); duration = the last offset + its duration.
+struct SerialLeaf {
+  std::string node;
+  double offset = 0.0;    ///< start after the node's start
+  double duration = 0.0;  ///< nominal duration × the robot's work factor
+};
+struct SerialPlan {
+  double cost = 0.0;            ///< the c^val the bid is priced at
+  double duration = 0.0;        ///< the node's interval, first start to last end
+  double earliest_start = 0.0;  ///< travel to the first leaf
+  std::vector<SerialLeaf> leaves;
+};
+
+/// The serial plan model_bids (option inner_bids) prices `robot`'s c^val
+/// bid on inner node `node` by: the cheapest solution subtree whose serial
+/// order keeps every sibling constraint inside `node` (the first among
+/// equals), from the robot's position. nullopt when it has none, or when
+/// either id is unknown. Requires the instance, bids aside, to validate.
+[[nodiscard]] std::optional<SerialPlan> serial_plan_of(const Instance& instance, const std::string& robot, const std::string& node);
 
 /// The auctioneer's reserves: a leaf its type can execute, priced as its own
 /// direct bid would be.

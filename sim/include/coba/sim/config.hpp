@@ -126,6 +126,10 @@ struct CoordinationConfig {
   bool busy_bidders = true;       ///< reading A4 (false: the model before issue 19)
   bool busy_relays = true;        ///< reading A5
   bool auctioneer_relays = true;  ///< reading A7
+  /// Reading A9 (CoBA only): a robot also bids on an inner node, doing a
+  /// solution subtree of it alone, its leaves one after another (eq. 1's
+  /// c^val, model::serial_plan_of); false: leaves only, the model before.
+  bool inner_bids = true;
 };
 
 /// Invariants: 0 < width, height <= kMaxArenaSide; 0 <= steps <= kMaxSteps;

@@ -192,7 +192,8 @@ class Coordinator {
   /// after its commitments (commitments_of): from where they end, starting
   /// once they are done (an indirect bid once the relay's and then the
   /// executor's are); its bids are dropped unless the switches let it bid
-  /// (direct, executor, reserve: busy_bidders) or relay (busy_relays).
+  /// (direct, executor, reserve: busy_bidders) or relay (busy_relays). With
+  /// inner_bids (CoBA) robots also bid on inner nodes (eq. 1's c^val).
   struct AuctionInstance {
     model::Instance instance;
     std::int64_t busy_bids = 0;  ///< bids kept whose bidder, relay or executor is busy
@@ -219,17 +220,26 @@ class Coordinator {
   /// call and bid arrived, then (CoBA) the robots elsewhere that may execute
   /// (idle, or busy with busy_bidders), reachable only by indirect bids.
   std::vector<int> participants(const World& world, int auctioneer);
+  /// A clearing and the instance it cleared (an inner award's leaves are
+  /// read back from it).
+  struct Cleared {
+    heuristic::HeuristicResult result;
+    model::Instance instance;
+  };
   /// Clears `tree` among `included` (participants()) with the approach's
   /// allocator, on auction_instance(). Counts busy_bids.
-  heuristic::HeuristicResult clear(const World& world, int auctioneer, const std::vector<int>& included, model::TaskTree tree,
-                                   const std::string& name);
+  Cleared clear(const World& world, int auctioneer, const std::vector<int>& included, model::TaskTree tree, const std::string& name);
   /// Whether executor e can still start `task` as planned after its
   /// commitments (an indirect award reaching it): with busy_bidders, when
   /// its commitments end in time to travel there; else only when idle.
   [[nodiscard]] bool accepts(const World& world, int executor, const Task& task) const;
-  /// The task of one award of site s's auction by `auctioneer`; false (and
-  /// counted, traced) when the award message is lost.
-  bool make_task(const World& world, int site, int auctioneer, const model::Award& award, Trace& trace, Made& out);
+  /// The tasks of one award of site s's auction by `auctioneer`, appended to
+  /// `out`: one for a leaf; for an inner node (CoBA's eq. 1 c^val bid), one
+  /// per leaf of the serial plan its bid was priced on in `instance`
+  /// (model::serial_plan_of), each planned at its offset. False (and
+  /// counted, traced, nothing appended) when the award message is lost.
+  bool make_task(const World& world, int site, int auctioneer, const model::Award& award, const model::Instance& instance, Trace& trace,
+                 std::vector<Made>& out);
   /// Puts a made task in its holder's queue; returns its index.
   int enqueue(World& world, const Task& task, Trace& trace);
   void auction(World& world, int site, Trace& trace);
