@@ -62,7 +62,7 @@ fs::path run_file(const fs::path& dir, const sim::Figure& f, const sim::SweepRun
 }
 
 nlohmann::json to_json(const sim::SweepRunResult& r, const std::string& fingerprint) {
-  nlohmann::json j = {{"format", "coba-sweep-run 1"}, {"fingerprint", fingerprint}};
+  nlohmann::json j = {{"format", sim::kSweepRunFormat}, {"fingerprint", fingerprint}};
   j.update(run_result_to_json(r));
   return j;
 }
@@ -75,13 +75,8 @@ std::optional<sim::SweepRunResult> read_run(const fs::path& file, const std::str
   if (doc.is_discarded() || !doc.is_object() || doc.value("fingerprint", "") != fingerprint) return std::nullopt;
   try {
     sim::SweepRunResult r;
-    r.nct = doc.at("nct").get<std::int64_t>();
-    r.nft = doc.at("nft").get<std::int64_t>();
-    r.sites_issued = doc.at("sites_issued").get<std::int64_t>();
-    r.sites_discovered = doc.at("sites_discovered").get<std::int64_t>();
-    r.auctions_candidate_absent = doc.at("auctions_candidate_absent").get<std::int64_t>();
-    r.indirect_awards = doc.at("indirect_awards").get<std::int64_t>();
-    r.mean_subnetworks = doc.at("mean_subnetworks").get<double>();
+    for (const auto& [name, field] : sim::kSweepRunCounts) r.*field = doc.at(name).get<std::int64_t>();
+    r.mean_subnetworks = doc.at(sim::kSweepRunMean).get<double>();
     return r;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;  // not ours or damaged: compute it again

@@ -15,18 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using R = sim::SweepRunResult;
 
 constexpr const char* kFormat = "coba-sweep-shard";
 constexpr int kVersion = 1;
-
-constexpr std::pair<const char*, std::int64_t R::*> kCounts[] = {
-    {"nct", &R::nct},
-    {"nft", &R::nft},
-    {"sites_issued", &R::sites_issued},
-    {"sites_discovered", &R::sites_discovered},
-    {"auctions_candidate_absent", &R::auctions_candidate_absent},
-    {"indirect_awards", &R::indirect_awards}};
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
@@ -111,11 +102,11 @@ SweepShard read(const json& doc, const std::string& source) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::string ptr = fmt::format("/results/{}", k);
     const json& r = results[k];
-    only(r, ptr, std::size(kCounts) + 2);
+    only(r, ptr, sim::kSweepRunCounts.size() + 2);
     sim::SweepRunResult out;
-    for (const auto& [name, field] : kCounts) out.*field = integer(member(r, ptr, name), ptr + "/" + name, 0, INT64_MAX);
-    const json& mean = member(r, ptr, "mean_subnetworks");
-    if (!mean.is_number()) throw Bad{ptr + "/mean_subnetworks", "expected a number, got " + mean.dump()};
+    for (const auto& [name, field] : sim::kSweepRunCounts) out.*field = integer(member(r, ptr, name), ptr + "/" + name, 0, INT64_MAX);
+    const json& mean = member(r, ptr, sim::kSweepRunMean);
+    if (!mean.is_number()) throw Bad{ptr + "/" + sim::kSweepRunMean, "expected a number, got " + mean.dump()};
     out.mean_subnetworks = mean.get<double>();
     const json& fingerprint = member(r, ptr, "fingerprint");
     if (!fingerprint.is_string()) throw Bad{ptr + "/fingerprint", "expected a string, got " + fingerprint.dump()};
@@ -148,8 +139,8 @@ std::optional<std::vector<sim::Figure>> make_figures(const SweepSpec& spec, cons
 
 json run_result_to_json(const sim::SweepRunResult& r) {
   json j = json::object();
-  for (const auto& [name, field] : kCounts) j[name] = r.*field;
-  j["mean_subnetworks"] = r.mean_subnetworks;
+  for (const auto& [name, field] : sim::kSweepRunCounts) j[name] = r.*field;
+  j[sim::kSweepRunMean] = r.mean_subnetworks;
   return j;
 }
 

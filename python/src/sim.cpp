@@ -227,15 +227,10 @@ py::dict sweep_run(const py::object& number, long long point, long long run_inde
   }
   // The members of the run's result file (`coba sweep`'s figN/runs/*.json).
   py::dict out;
-  out["format"] = "coba-sweep-run 1";
+  out["format"] = sim::kSweepRunFormat;
   out["fingerprint"] = fingerprint;
-  out["nct"] = result.nct;
-  out["nft"] = result.nft;
-  out["sites_issued"] = result.sites_issued;
-  out["sites_discovered"] = result.sites_discovered;
-  out["auctions_candidate_absent"] = result.auctions_candidate_absent;
-  out["indirect_awards"] = result.indirect_awards;
-  out["mean_subnetworks"] = result.mean_subnetworks;
+  for (const auto& [name, field] : sim::kSweepRunCounts) out[name] = result.*field;
+  out[sim::kSweepRunMean] = result.mean_subnetworks;
   return out;
 }
 
@@ -301,14 +296,9 @@ py::dict sweep_figures(const std::vector<py::object>& numbers, long long runs, c
                             " of this sweep (its fingerprint differs)");
     }
     sim::SweepRunResult r;
-    r.nct = result_integer(d, "nct", k);
-    r.nft = result_integer(d, "nft", k);
-    r.sites_issued = result_integer(d, "sites_issued", k);
-    r.sites_discovered = result_integer(d, "sites_discovered", k);
-    r.auctions_candidate_absent = result_integer(d, "auctions_candidate_absent", k);
-    r.indirect_awards = result_integer(d, "indirect_awards", k);
-    if (!d.contains("mean_subnetworks")) throw py::value_error("results[" + std::to_string(k) + "]: expected mean_subnetworks");
-    r.mean_subnetworks = d["mean_subnetworks"].cast<double>();
+    for (const auto& [name, field] : sim::kSweepRunCounts) r.*field = result_integer(d, name, k);
+    if (!d.contains(sim::kSweepRunMean)) throw py::value_error("results[" + std::to_string(k) + "]: expected " + sim::kSweepRunMean);
+    r.mean_subnetworks = d[sim::kSweepRunMean].cast<double>();
     values.push_back(r);
   }
   py::dict out;

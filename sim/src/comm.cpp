@@ -187,12 +187,12 @@ std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const T
   return changed;
 }
 
-double delivery_probability(const Topology& topology, const std::vector<model::Point2>& positions, int from, int to, const CommConfig& comm) {
-  if (from == to) return 1.0;
-  if (!topology.same_subnetwork(from, to)) return 0.0;
+std::vector<int> message_path(const Topology& topology, const CommConfig& comm, int from, int to) {
+  if (from == to) return {from};
+  if (!topology.same_subnetwork(from, to)) return {};
   // Breadth-first from the sender over who hears whom, each robot's
   // neighbours in ascending order, so ties go to lower indices.
-  const std::size_t n = positions.size();
+  const std::size_t n = topology.positions.size();
   std::vector<int> previous(n, -1);
   std::vector<int> queue{from};
   previous[static_cast<std::size_t>(from)] = from;
@@ -208,10 +208,22 @@ double delivery_probability(const Topology& topology, const std::vector<model::P
       queue.push_back(static_cast<int>(next));
     }
   }
-  if (previous[static_cast<std::size_t>(to)] < 0) return 0.0;  // not reached: cannot be, labels are of hearing
+  if (previous[static_cast<std::size_t>(to)] < 0) return {};  // not reached: cannot be, labels are of hearing
+  std::vector<int> path{to};
+  for (int at = to; at != from; at = previous[static_cast<std::size_t>(at)]) path.push_back(previous[static_cast<std::size_t>(at)]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+double delivery_probability(const Topology& topology, const std::vector<model::Point2>& positions, int from, int to, const CommConfig& comm) {
+  const std::vector<int> path = message_path(topology, comm, from, to);
+  if (path.empty()) return 0.0;
+  // Hop by hop from the receiver back, the order the product was always
+  // taken in (a floating-point product depends on it).
   double p = 1.0;
-  for (int at = to; at != from; at = previous[static_cast<std::size_t>(at)]) {
-    p *= 1.0 - packet_loss(model::distance(positions[static_cast<std::size_t>(at)], positions[static_cast<std::size_t>(previous[static_cast<std::size_t>(at)])]), comm);
+  for (std::size_t k = path.size() - 1; k > 0; --k) {
+    const auto at = static_cast<std::size_t>(path[k]), before = static_cast<std::size_t>(path[k - 1]);
+    p *= 1.0 - packet_loss(model::distance(positions[at], positions[before]), comm);
   }
   return p;
 }

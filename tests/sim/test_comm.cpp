@@ -152,6 +152,48 @@ RC_GTEST_PROP(Topology, ComponentsAreTheClosureOfHearingWithinSections, ()) {
   }
 }
 
+RC_GTEST_PROP(Delivery, MessagesTakeAShortestHopPathOfHeardLinks, ()) {
+  const int n = *rc::gen::inRange(1, 30);
+  const auto mu2 = static_cast<double>(*rc::gen::inRange(20, 200));
+  const Sections sections{400.0, 400.0, *rc::gen::inRange(1, 3), *rc::gen::inRange(1, 3)};
+  std::mt19937_64 rng = make_stream(*rc::gen::arbitrary<std::uint64_t>(), Stream::Motion);
+  std::vector<model::Point2> pos;
+  for (int i = 0; i < n; ++i) pos.push_back({uniform(rng, 0, 400), uniform(rng, 0, 400)});
+  const CommConfig comm{mu2, 10.0};
+  const Topology t = compute_topology(pos, comm, sections);
+  // Hop distances by definition: Floyd-Warshall over heard links within a section.
+  const auto un = static_cast<std::size_t>(n);
+  constexpr int kFar = 1 << 20;
+  std::vector<std::vector<int>> hops(un, std::vector<int>(un, kFar));
+  const auto linked = [&](std::size_t i, std::size_t j) {
+    return naive_section(pos[i], sections) == naive_section(pos[j], sections) && hears(pos[i], pos[j], comm);
+  };
+  for (std::size_t i = 0; i < un; ++i) {
+    for (std::size_t j = 0; j < un; ++j) hops[i][j] = i == j ? 0 : linked(i, j) ? 1 : kFar;
+  }
+  for (std::size_t k = 0; k < un; ++k) {
+    for (std::size_t i = 0; i < un; ++i) {
+      for (std::size_t j = 0; j < un; ++j) hops[i][j] = std::min(hops[i][j], hops[i][k] + hops[k][j]);
+    }
+  }
+  const int from = *rc::gen::inRange(0, n), to = *rc::gen::inRange(0, n);
+  const std::vector<int> path = message_path(t, comm, from, to);
+  const int truth = hops[static_cast<std::size_t>(from)][static_cast<std::size_t>(to)];
+  if (truth == kFar) {
+    RC_ASSERT(path.empty());
+    RC_ASSERT(delivery_probability(t, pos, from, to, comm) == 0.0);
+    return;
+  }
+  RC_ASSERT(static_cast<int>(path.size()) == truth + 1);
+  RC_ASSERT(path.front() == from && path.back() == to);
+  double product = 1.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    RC_ASSERT(linked(static_cast<std::size_t>(path[k - 1]), static_cast<std::size_t>(path[k])));
+    product *= 1.0 - packet_loss(model::distance(pos[static_cast<std::size_t>(path[k - 1])], pos[static_cast<std::size_t>(path[k])]), comm);
+  }
+  RC_ASSERT(std::abs(delivery_probability(t, pos, from, to, comm) - product) <= 1e-12);
+}
+
 TEST(Delivery, MultipliesTheHopsOfTheShortestPath) {
   const CommConfig comm;
   // A chain 0 — 1 — 2 at 118 apart (each hop lossy), 3 far away.

@@ -89,6 +89,13 @@ void compute_topology(const std::vector<model::Point2>& positions, const CommCon
 /// `after` as in `before` (both of the same team): O(n log n).
 [[nodiscard]] std::vector<int> robots_whose_subnetwork_changed(const Topology& before, const Topology& after);
 
+/// The hops a message from `from` to `to` takes: the robots of the shortest
+/// hop path among who heard whom at the topology's positions (breadth-first,
+/// each robot's neighbours in ascending index, so ties go to lower indices),
+/// `from` first and `to` last; {from} when from == to; empty across
+/// sub-networks.
+[[nodiscard]] std::vector<int> message_path(const Topology& topology, const CommConfig& comm, int from, int to);
+
 /// The probability that a message from `from` reaches `to`: the product of
 /// 1 − loss over the hops of the shortest hop path in the sub-network (ties to
 /// the lower index), each hop one independent packet; 0 across sub-networks,

@@ -14,6 +14,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "coba/sim/config.hpp"
@@ -90,6 +91,21 @@ struct SweepRunResult {
   double mean_subnetworks = 0.0;
   friend bool operator==(const SweepRunResult&, const SweepRunResult&) = default;
 };
+
+/// The members of a run's result file (`coba sweep`'s DIR/figN/runs/*.json,
+/// after "format" and "fingerprint"), of a sweep shard's results and of
+/// Python's sweep_run(): the counts by name, then `mean_subnetworks`. The
+/// one list of them: every writer and reader goes through it.
+inline constexpr const char* kSweepRunFormat = "coba-sweep-run 1";
+inline constexpr std::array<std::pair<const char*, std::int64_t SweepRunResult::*>, 6> kSweepRunCounts = {{
+    {"nct", &SweepRunResult::nct},
+    {"nft", &SweepRunResult::nft},
+    {"sites_issued", &SweepRunResult::sites_issued},
+    {"sites_discovered", &SweepRunResult::sites_discovered},
+    {"auctions_candidate_absent", &SweepRunResult::auctions_candidate_absent},
+    {"indirect_awards", &SweepRunResult::indirect_awards},
+}};
+inline constexpr const char* kSweepRunMean = "mean_subnetworks";  ///< the one double member
 
 /// Runs `run` of `figure` for `steps` steps from base seed `seed`.
 [[nodiscard]] SweepRunResult run_sweep_point(const Figure& figure, const SweepRun& run, std::int64_t steps, std::uint64_t seed);
