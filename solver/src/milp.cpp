@@ -712,19 +712,26 @@ class Builder {
         }
       };
       if (eq) {
+        // The two rows of an equality pin p − q to one value only up to the
+        // rounding of their right-hand sides (U − c less U is not exactly −c):
+        // a few ulps apart they would leave no room at all, and CBC would cut
+        // a feasible equality away (tests/regress/solver/milp-equal-point.json).
+        // Each is loosened by a relative 1e-9; the exact schedule built from
+        // the chosen relations (schedule()) decides feasibility afterwards.
+        const auto slack = [](double m, double c) { return 1e-9 * std::max(1.0, std::abs(m) + std::abs(c)); };
         if (const double u = big_m(p.ub - q.lb); u > 0.0) {  // p − q − U·Σ> + U·above <= U
           std::vector<std::pair<int, double>> t;
           const double c = difference(p, q, t);
           with(t, 1, -u);
           t.emplace_back(above, u);
-          f_.lp.le(fmt::format("{}_le{}", name, k), t, u - c);
+          f_.lp.le(fmt::format("{}_le{}", name, k), t, u - c + slack(u, c));
         }
         if (const double l = big_m(q.ub - p.lb); l > 0.0) {  // p − q + L'·Σ< − L'·above >= −L', L' = −L
           std::vector<std::pair<int, double>> t;
           const double c = difference(p, q, t);
           with(t, -1, l);
           t.emplace_back(above, -l);
-          f_.lp.ge(fmt::format("{}_ge{}", name, k), t, -l - c);
+          f_.lp.ge(fmt::format("{}_ge{}", name, k), t, -l - c - slack(l, c));
         }
       }
       if (lt) {
