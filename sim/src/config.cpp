@@ -82,7 +82,8 @@ class ObjectReader {
     if (!v->is_boolean()) throw ShapeError{path(key), std::string("expected true or false, found ") + kind_of(*v)};
     out = v->get<bool>();
   }
-  /// A pair of whole numbers [first, second], each checked by validate().
+  /// A pair [columns, rows] of whole numbers in [1, kMaxSections] (validate()
+  /// checks the same range for configs built in code).
   void pair(const char* key, std::array<int, 2>& out) const {
     const json* v = find(key);
     if (v == nullptr) return;

@@ -126,15 +126,12 @@ Coordinator::Commitments Coordinator::commitments_of(const World& world, int r) 
   const double speed = world.speed(r);
   for (const int id : queues_[static_cast<std::size_t>(r)]) {
     const Task& t = tasks_[static_cast<std::size_t>(id)];
-    if (t.relay == r) {  // an errand: carry the award to its executor
-      const model::Point2 to = world.positions()[static_cast<std::size_t>(t.executor)];
-      at += model::distance(out.end, to) / speed;
-      out.end = to;
-      continue;
-    }
-    const model::Point2 to = world.sites()[static_cast<std::size_t>(t.site)].location[static_cast<std::size_t>(t.leaf)];
+    const bool errand = t.relay == r;  // carry the award to its executor
+    const model::Point2 to = errand ? world.positions()[static_cast<std::size_t>(t.executor)]
+                                    : world.sites()[static_cast<std::size_t>(t.site)].location[static_cast<std::size_t>(t.leaf)];
     at += model::distance(out.end, to) / speed;
     out.end = to;
+    if (errand) continue;
     if (t.phase != TaskPhase::Working) at = std::max(at, t.planned_start);
     at += t.work_left;
   }

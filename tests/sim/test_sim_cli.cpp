@@ -194,7 +194,6 @@ void expect_run_object(const nlohmann::json& one, const std::string& approach) {
   } else {
     EXPECT_TRUE(one.at("success_pct").is_null()) << one;
   }
-  EXPECT_GE(at("busy_bids"), 0);  // busy robots bid (readings A4–A6); 0 with before-readings.json
   // The headline repeats the statistics under their names.
   const nlohmann::json& stats = one.at("stats");
   EXPECT_EQ(stats.at("sites_open"), one.at("open"));
@@ -206,7 +205,7 @@ void expect_run_object(const nlohmann::json& one, const std::string& approach) {
 
 TEST(SimCli, JsonAccountsForEverySite) {
   const std::string config = busy_config();
-  std::int64_t open = 0, failed = 0;
+  std::int64_t open = 0, failed = 0, busy_bids = 0;
   for (const char* approach : {"coba", "traderbots", "cobos"}) {
     const CommandRun r = run("--config " + config + " --steps 4000 --seed 5 --json --approach " + approach);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -216,9 +215,11 @@ TEST(SimCli, JsonAccountsForEverySite) {
     EXPECT_FALSE(one.contains("run"));
     open += one.at("open").get<std::int64_t>();
     failed += one.at("nft").get<std::int64_t>();
+    busy_bids += one.at("busy_bids").get<std::int64_t>();
   }
   EXPECT_GT(open, 0);  // the scenario tests what it means to
   EXPECT_GT(failed, 0);
+  EXPECT_GT(busy_bids, 0);  // a crowded scenario: busy robots bid (readings A4–A6)
 
   // --runs: JSON lines, a run object per line (with its index) and a summary.
   const CommandRun many = run("--config " + config + " --steps 2500 --seed 3 --runs 3 --jobs 2 --json --approach cobos");
